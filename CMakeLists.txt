@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(gymrpc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GYMRPC_BUILD_TESTS "Build the tests" ON)
+option(GYMRPC_WERROR "Treat compiler warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GymrpcWarnings)
+
+find_package(Threads REQUIRED)
+find_package(absl CONFIG REQUIRED)
+# Protobuf in module mode: Debian's protobuf ships no CMake config of its own.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(glog CONFIG REQUIRED)
+find_package(gflags CONFIG REQUIRED)
+
+find_program(GYMRPC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(GRPC_PYTHON_PLUGIN grpc_python_plugin)
+
+add_subdirectory(common)
+add_subdirectory(proto)
+add_subdirectory(wire)
+add_subdirectory(envs)
+add_subdirectory(server)
+add_subdirectory(client_cpp)
+add_subdirectory(client_python)
+add_subdirectory(examples)
+
+if(GYMRPC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

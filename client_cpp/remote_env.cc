@@ -1,0 +1,140 @@
+#include "client_cpp/remote_env.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+#include "wire/convert.h"
+
+namespace gymrpc::client {
+namespace {
+
+std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() + timeout);
+  return context;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<RemoteEnv>> RemoteEnv::Make(std::shared_ptr<grpc::Channel> channel,
+                                                           std::string_view env_id,
+                                                           const Struct& kwargs,
+                                                           MakeOptions options) {
+  v1::MakeRequest request;
+  request.set_env_id(std::string(env_id));
+  wire::StructToProto(kwargs, request.mutable_kwargs());
+  request.set_render_mode(options.render_mode);
+  if (options.max_episode_steps) request.set_max_episode_steps(*options.max_episode_steps);
+  v1::MakeResponse response;
+  auto stub = v1::EnvService::NewStub(channel);
+  RETURN_IF_ERROR(wire::FromGrpcStatus(
+      stub->Make(ContextWithTimeout(options.timeout).get(), request, &response)));
+  ASSIGN_OR_RETURN(Space observation_space,
+                   wire::SpaceFromProto(response.spec().observation_space()));
+  ASSIGN_OR_RETURN(Space action_space, wire::SpaceFromProto(response.spec().action_space()));
+  return std::unique_ptr<RemoteEnv>(new RemoteEnv(
+      std::move(channel), std::move(options), std::move(*response.mutable_handle()),
+      std::move(*response.mutable_spec()), std::move(observation_space), std::move(action_space)));
+}
+
+absl::StatusOr<std::unique_ptr<RemoteEnv>> RemoteEnv::Make(const std::string& target,
+                                                           std::string_view env_id,
+                                                           const Struct& kwargs,
+                                                           MakeOptions options) {
+  return Make(grpc::CreateChannel(target, grpc::InsecureChannelCredentials()), env_id, kwargs,
+              std::move(options));
+}
+
+RemoteEnv::RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options,
+                     std::string handle, v1::EnvSpec spec, Space observation_space,
+                     Space action_space)
+    : channel_(std::move(channel)),
+      stub_(v1::EnvService::NewStub(channel_)),
+      options_(std::move(options)),
+      handle_(std::move(handle)),
+      spec_(std::move(spec)),
+      observation_space_(std::move(observation_space)),
+      action_space_(std::move(action_space)) {}
+
+RemoteEnv::~RemoteEnv() {
+  if (!closed_) Close().IgnoreError();
+}
+
+std::unique_ptr<grpc::ClientContext> RemoteEnv::NewContext() const {
+  return ContextWithTimeout(options_.timeout);
+}
+
+absl::Status RemoteEnv::CheckOpen() const {
+  if (closed_) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(spec_.id(), " was closed by this client; make a new environment"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ResetResult> RemoteEnv::Reset(std::optional<uint64_t> seed, const Struct& options) {
+  RETURN_IF_ERROR(CheckOpen());
+  v1::ResetRequest request;
+  request.set_handle(handle_);
+  if (seed) request.set_seed(*seed);
+  wire::StructToProto(options, request.mutable_options());
+  v1::ResetResponse response;
+  RETURN_IF_ERROR(wire::FromGrpcStatus(stub_->Reset(NewContext().get(), request, &response)));
+  ASSIGN_OR_RETURN(Tensor observation,
+                   wire::TensorFromProto(response.observation(), "observation"));
+  return ResetResult{std::move(observation), wire::StructFromProto(response.info())};
+}
+
+absl::StatusOr<StepResult> RemoteEnv::Step(const Tensor& action) {
+  RETURN_IF_ERROR(CheckOpen());
+  v1::StepRequest request;
+  request.set_handle(handle_);
+  wire::TensorToProto(action, request.mutable_action());
+  v1::StepResponse response;
+  RETURN_IF_ERROR(wire::FromGrpcStatus(stub_->Step(NewContext().get(), request, &response)));
+  ASSIGN_OR_RETURN(Tensor observation,
+                   wire::TensorFromProto(response.observation(), "observation"));
+  return StepResult{std::move(observation), response.reward(), response.terminated(),
+                    response.truncated(), wire::StructFromProto(response.info())};
+}
+
+absl::StatusOr<RenderFrame> RemoteEnv::Render() {
+  RETURN_IF_ERROR(CheckOpen());
+  v1::RenderRequest request;
+  request.set_handle(handle_);
+  v1::RenderResponse response;
+  RETURN_IF_ERROR(wire::FromGrpcStatus(stub_->Render(NewContext().get(), request, &response)));
+  if (response.has_rgb_array()) {
+    ASSIGN_OR_RETURN(Tensor image, wire::TensorFromProto(response.rgb_array(), "rgb_array"));
+    return RenderFrame(std::move(image));
+  }
+  return RenderFrame(std::move(*response.mutable_ansi()));
+}
+
+absl::Status RemoteEnv::Close() {
+  if (closed_) return absl::OkStatus();
+  v1::CloseRequest request;
+  request.set_handle(handle_);
+  v1::CloseResponse response;
+  closed_ = true;
+  return wire::FromGrpcStatus(stub_->Close(NewContext().get(), request, &response));
+}
+
+absl::StatusOr<TransitionModel> RemoteEnv::GetTransitionModel() {
+  RETURN_IF_ERROR(CheckOpen());
+  v1::GetTransitionModelRequest request;
+  request.set_handle(handle_);
+  v1::GetTransitionModelResponse response;
+  RETURN_IF_ERROR(
+      wire::FromGrpcStatus(stub_->GetTransitionModel(NewContext().get(), request, &response)));
+  return wire::TransitionModelFromProto(response);
+}
+
+absl::StatusOr<std::vector<v1::EnvSpec>> ListEnvs(const std::shared_ptr<grpc::Channel>& channel,
+                                                  std::chrono::milliseconds timeout) {
+  v1::ListEnvsResponse response;
+  RETURN_IF_ERROR(wire::FromGrpcStatus(v1::EnvService::NewStub(channel)->ListEnvs(
+      ContextWithTimeout(timeout).get(), v1::ListEnvsRequest(), &response)));
+  return std::vector<v1::EnvSpec>(response.envs().begin(), response.envs().end());
+}
+
+}  // namespace gymrpc::client

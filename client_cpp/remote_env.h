@@ -1,0 +1,98 @@
+// RemoteEnv: an environment that lives in a gymrpc-server, with the Gym API. Every call has a
+// deadline; errors are absl::Status values carrying the server's gRPC code and message.
+//
+//   auto env = gymrpc::client::RemoteEnv::Make("127.0.0.1:50051", "Taxi-v3", {},
+//                                              {.render_mode = "ansi"});
+//   auto [obs, info] = *(*env)->Reset(42, {});
+//   auto step = (*env)->Step(Tensor::Scalar(int64_t{1}));
+#ifndef GYMRPC_CLIENT_CPP_REMOTE_ENV_H_
+#define GYMRPC_CLIENT_CPP_REMOTE_ENV_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "client_cpp/env.h"
+#include "gymrpc/v1/env_service.grpc.pb.h"
+
+namespace gymrpc::client {
+
+struct MakeOptions {
+  // One of the spec's render modes, or empty for no rendering.
+  std::string render_mode;
+  // Overrides the spec's time limit when set.
+  std::optional<int> max_episode_steps;
+  // The deadline of each call, from when it starts.
+  std::chrono::milliseconds timeout{10'000};
+};
+
+class RemoteEnv final : public Env {
+ public:
+  // Makes `env_id` on the server behind `channel` (gymnasium.make(env_id, **kwargs)).
+  static absl::StatusOr<std::unique_ptr<RemoteEnv>> Make(std::shared_ptr<grpc::Channel> channel,
+                                                         std::string_view env_id,
+                                                         const Struct& kwargs = {},
+                                                         MakeOptions options = {});
+  // The same over a new insecure channel to `target` ("127.0.0.1:50051").
+  static absl::StatusOr<std::unique_ptr<RemoteEnv>> Make(const std::string& target,
+                                                         std::string_view env_id,
+                                                         const Struct& kwargs = {},
+                                                         MakeOptions options = {});
+
+  // Closes the remote environment if Close was not called (errors are ignored: the server's
+  // idle timeout frees it anyway).
+  ~RemoteEnv() override;
+  RemoteEnv(const RemoteEnv&) = delete;
+  RemoteEnv& operator=(const RemoteEnv&) = delete;
+
+  const Space& observation_space() const override { return observation_space_; }
+  const Space& action_space() const override { return action_space_; }
+
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed = std::nullopt) {
+    return Reset(seed, Struct{});
+  }
+  absl::StatusOr<StepResult> Step(const Tensor& action) override;
+  // Step with a Discrete action.
+  absl::StatusOr<StepResult> Step(int64_t action) { return Step(Tensor::Scalar(action)); }
+  absl::StatusOr<RenderFrame> Render() override;
+  absl::Status Close() override;
+
+  // Gymnasium's env.unwrapped.P, for environments whose spec has has_transition_model.
+  absl::StatusOr<TransitionModel> GetTransitionModel();
+
+  // The spec as made: id, description, spaces, limits, render modes, kwargs.
+  const v1::EnvSpec& spec() const { return spec_; }
+  const std::string& handle() const { return handle_; }
+
+ private:
+  RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options, std::string handle,
+            v1::EnvSpec spec, Space observation_space, Space action_space);
+
+  // A context whose deadline is the options' timeout from now.
+  std::unique_ptr<grpc::ClientContext> NewContext() const;
+  absl::Status CheckOpen() const;
+
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::EnvService::Stub> stub_;
+  MakeOptions options_;
+  std::string handle_;
+  v1::EnvSpec spec_;
+  Space observation_space_;
+  Space action_space_;
+  bool closed_ = false;
+};
+
+// The specs of every environment the server offers (for their default kwargs).
+absl::StatusOr<std::vector<v1::EnvSpec>> ListEnvs(
+    const std::shared_ptr<grpc::Channel>& channel,
+    std::chrono::milliseconds timeout = std::chrono::milliseconds(10'000));
+
+}  // namespace gymrpc::client
+
+#endif  // GYMRPC_CLIENT_CPP_REMOTE_ENV_H_

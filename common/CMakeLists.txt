@@ -1,0 +1,10 @@
+# Vocabulary types shared by the environments, the server and the client.
+add_library(gymrpc_common
+  rng.cc
+  space.cc
+  tensor.cc
+  value.cc
+)
+target_include_directories(gymrpc_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gymrpc_common PUBLIC absl::status absl::statusor absl::strings)
+gymrpc_set_warnings(gymrpc_common)

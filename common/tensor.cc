@@ -1,0 +1,93 @@
+#include "common/tensor.h"
+
+#include <cassert>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace gymrpc {
+
+const char* DTypeName(DType dtype) {
+  switch (dtype) {
+    case DType::kFloat32:
+      return "float32";
+    case DType::kFloat64:
+      return "float64";
+    case DType::kInt32:
+      return "int32";
+    case DType::kInt64:
+      return "int64";
+    case DType::kUint8:
+      return "uint8";
+    case DType::kBool:
+      return "bool";
+  }
+  return "unknown";
+}
+
+bool IsIntegerDType(DType dtype) {
+  return dtype == DType::kInt32 || dtype == DType::kInt64 || dtype == DType::kUint8;
+}
+
+bool IsFloatDType(DType dtype) { return dtype == DType::kFloat32 || dtype == DType::kFloat64; }
+
+int64_t NumElements(const std::vector<int64_t>& shape) {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+std::string ShapeString(const std::vector<int64_t>& shape) {
+  if (shape.size() == 1) return absl::StrCat("(", shape[0], ",)");
+  return absl::StrCat("(", absl::StrJoin(shape, ", "), ")");
+}
+
+Tensor::Tensor(DType dtype, std::vector<int64_t> shape, Storage values)
+    : dtype_(dtype), shape_(std::move(shape)), values_(std::move(values)) {
+  assert(size() == NumElements(shape_));
+}
+
+Tensor Tensor::Vector(std::vector<double> values) {
+  const auto n = static_cast<int64_t>(values.size());
+  return Tensor(DType::kFloat64, {n}, std::move(values));
+}
+
+Tensor Tensor::Vector(std::vector<float> values) {
+  const auto n = static_cast<int64_t>(values.size());
+  return Tensor(DType::kFloat32, {n}, std::move(values));
+}
+
+Tensor Tensor::Vector(std::vector<int64_t> values) {
+  const auto n = static_cast<int64_t>(values.size());
+  return Tensor(DType::kInt64, {n}, std::move(values));
+}
+
+int64_t Tensor::size() const {
+  return std::visit([](const auto& v) { return static_cast<int64_t>(v.size()); }, values_);
+}
+
+double Tensor::AsDouble(int64_t i) const {
+  return std::visit([i](const auto& v) { return static_cast<double>(v[i]); }, values_);
+}
+
+int64_t Tensor::AsInt64(int64_t i) const {
+  return std::visit([i](const auto& v) { return static_cast<int64_t>(v[i]); }, values_);
+}
+
+std::vector<double> Tensor::ToDoubles() const {
+  return std::visit([](const auto& v) { return std::vector<double>(v.begin(), v.end()); }, values_);
+}
+
+std::string Tensor::DebugString() const {
+  constexpr int64_t kMaxShown = 8;
+  std::vector<std::string> shown;
+  for (int64_t i = 0; i < size() && i < kMaxShown; ++i) {
+    shown.push_back(IsFloatDType(dtype_) ? absl::StrCat(AsDouble(i)) : absl::StrCat(AsInt64(i)));
+  }
+  if (size() > kMaxShown) shown.push_back("...");
+  if (shape_.empty() && size() == 1) return absl::StrCat(DTypeName(dtype_), " scalar ", shown[0]);
+  return absl::StrCat(DTypeName(dtype_), " ", ShapeString(shape_), " [", absl::StrJoin(shown, ", "),
+                      "]");
+}
+
+}  // namespace gymrpc

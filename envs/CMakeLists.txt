@@ -1,0 +1,13 @@
+# Pure C++ environments: no gRPC or protobuf in here.
+add_library(gymrpc_envs
+  kwargs.cc
+  order_enforcing.cc
+  render/ansi.cc
+  registry.cc
+  time_limit.cc
+  toy_text/grid_world.cc
+  toy_text/register_toy_text.cc
+  toy_text/taxi.cc
+)
+target_link_libraries(gymrpc_envs PUBLIC gymrpc_common)
+gymrpc_set_warnings(gymrpc_envs)

@@ -1,0 +1,153 @@
+#include "envs/kwargs.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace gymrpc::envs {
+namespace {
+
+bool IsWholeNumber(const Value& v) {
+  return v.is_number() && std::isfinite(v.number_value()) &&
+         v.number_value() == std::trunc(v.number_value()) && std::abs(v.number_value()) < 9e15;
+}
+
+bool HasType(const Value& v, KwargType type) {
+  switch (type) {
+    case KwargType::kBool:
+      return v.is_bool();
+    case KwargType::kInt:
+      return IsWholeNumber(v);
+    case KwargType::kDouble:
+      return v.is_number();
+    case KwargType::kString:
+      return v.is_string();
+    case KwargType::kDoubleList:
+      return v.is_list() && std::all_of(v.list_value().begin(), v.list_value().end(),
+                                        [](const Value& e) { return e.is_number(); });
+    case KwargType::kStringList:
+      return v.is_list() && std::all_of(v.list_value().begin(), v.list_value().end(),
+                                        [](const Value& e) { return e.is_string(); });
+  }
+  return false;
+}
+
+std::string RangeText(const KwargSpec& spec) {
+  if (spec.min && spec.max) return absl::StrCat("in [", *spec.min, ", ", *spec.max, "]");
+  if (spec.min) return absl::StrCat(">= ", *spec.min);
+  return absl::StrCat("<= ", *spec.max);
+}
+
+absl::Status CheckNumber(absl::string_view env_id, const KwargSpec& spec, double x) {
+  if (!std::isfinite(x)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(env_id, ": kwarg '", spec.name, "' must be a finite number, got ", x));
+  }
+  if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(env_id, ": kwarg '", spec.name, "' must be ", RangeText(spec), ", got ", x));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckValue(absl::string_view env_id, const KwargSpec& spec, const Value& v) {
+  if (!HasType(v, spec.type)) {
+    return absl::InvalidArgumentError(absl::StrCat(env_id, ": kwarg '", spec.name, "' must be a ",
+                                                   KwargTypeName(spec.type), ", got ",
+                                                   v.DebugString(), " (", v.kind_name(), ")"));
+  }
+  if (spec.type == KwargType::kString && !spec.choices.empty() &&
+      std::find(spec.choices.begin(), spec.choices.end(), v.string_value()) == spec.choices.end()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(env_id, ": kwarg '", spec.name, "' must be one of ",
+                     absl::StrJoin(spec.choices, ", "), "; got \"", v.string_value(), "\""));
+  }
+  if (v.is_number()) return CheckNumber(env_id, spec, v.number_value());
+  if (spec.type == KwargType::kDoubleList) {
+    for (const Value& e : v.list_value()) {
+      if (absl::Status s = CheckNumber(env_id, spec, e.number_value()); !s.ok()) return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+const char* KwargTypeName(KwargType type) {
+  switch (type) {
+    case KwargType::kBool:
+      return "bool";
+    case KwargType::kInt:
+      return "int";
+    case KwargType::kDouble:
+      return "double";
+    case KwargType::kString:
+      return "string";
+    case KwargType::kDoubleList:
+      return "list of double";
+    case KwargType::kStringList:
+      return "list of string";
+  }
+  return "unknown";
+}
+
+absl::StatusOr<Kwargs> Kwargs::Parse(absl::string_view env_id, const std::vector<KwargSpec>& specs,
+                                     const Struct& given) {
+  Kwargs kwargs;
+  for (const auto& [name, value] : given) {
+    auto spec = std::find_if(specs.begin(), specs.end(),
+                             [&](const KwargSpec& s) { return s.name == name; });
+    if (spec == specs.end()) {
+      std::vector<std::string> known;
+      for (const KwargSpec& s : specs) known.push_back(s.name);
+      return absl::InvalidArgumentError(absl::StrCat(
+          env_id, ": unknown kwarg '", name,
+          "'; accepted kwargs: ", known.empty() ? "none" : absl::StrJoin(known, ", ")));
+    }
+    if (value.is_null()) continue;  // None in Python: take the default, as keyword args do.
+    if (absl::Status s = CheckValue(env_id, *spec, value); !s.ok()) return s;
+    kwargs.values_[name] = value;
+    kwargs.given_.push_back(name);
+  }
+  for (const KwargSpec& spec : specs) kwargs.values_.emplace(spec.name, spec.default_value);
+  return kwargs;
+}
+
+const Value& Kwargs::Get(absl::string_view name) const {
+  auto it = values_.find(std::string(name));
+  assert(it != values_.end() && "kwarg not declared by the environment");
+  return it->second;
+}
+
+bool Kwargs::GetBool(absl::string_view name) const { return Get(name).bool_value(); }
+
+int64_t Kwargs::GetInt(absl::string_view name) const {
+  return static_cast<int64_t>(Get(name).number_value());
+}
+
+double Kwargs::GetDouble(absl::string_view name) const { return Get(name).number_value(); }
+
+const std::string& Kwargs::GetString(absl::string_view name) const {
+  return Get(name).string_value();
+}
+
+std::vector<double> Kwargs::GetDoubleList(absl::string_view name) const {
+  std::vector<double> out;
+  for (const Value& v : Get(name).list_value()) out.push_back(v.number_value());
+  return out;
+}
+
+std::vector<std::string> Kwargs::GetStringList(absl::string_view name) const {
+  std::vector<std::string> out;
+  for (const Value& v : Get(name).list_value()) out.push_back(v.string_value());
+  return out;
+}
+
+bool Kwargs::WasGiven(absl::string_view name) const {
+  return std::find(given_.begin(), given_.end(), name) != given_.end();
+}
+
+}  // namespace gymrpc::envs

@@ -1,0 +1,66 @@
+// Keyword arguments of an environment: the declared ones (name, type, default, meaning, allowed
+// values) and their validation, so that `Make("GridWorld-v0", {"slipery": true})` fails with a
+// message naming the key and what is allowed instead of being silently ignored.
+#ifndef GYMRPC_ENVS_KWARGS_H_
+#define GYMRPC_ENVS_KWARGS_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "common/value.h"
+
+namespace gymrpc::envs {
+
+enum class KwargType { kBool, kInt, kDouble, kString, kDoubleList, kStringList };
+
+// "bool", "int", "double", "string", "list of double", "list of string".
+const char* KwargTypeName(KwargType type);
+
+struct KwargSpec {
+  std::string name;
+  KwargType type = KwargType::kDouble;
+  // The value when the key is not given (or given as null). A null default means the
+  // environment decides (its description says how); check WasGiven before reading it.
+  Value default_value;
+  std::string description;
+  // Strings: the allowed values (empty: any string).
+  std::vector<std::string> choices = {};
+  // Numbers and lists of numbers: inclusive bounds on every value.
+  std::optional<double> min = std::nullopt;
+  std::optional<double> max = std::nullopt;
+};
+
+// Validated keyword arguments: every declared key present (given or defaulted), every value of
+// its declared type and inside its bounds.
+class Kwargs {
+ public:
+  // InvalidArgument naming the key and what is allowed for an unknown key, a value of the wrong
+  // type or one out of range. `env_id` goes into the messages.
+  static absl::StatusOr<Kwargs> Parse(absl::string_view env_id, const std::vector<KwargSpec>& specs,
+                                      const Struct& given);
+
+  bool GetBool(absl::string_view name) const;
+  int64_t GetInt(absl::string_view name) const;
+  double GetDouble(absl::string_view name) const;
+  const std::string& GetString(absl::string_view name) const;
+  std::vector<double> GetDoubleList(absl::string_view name) const;
+  std::vector<std::string> GetStringList(absl::string_view name) const;
+  // True when the caller gave the key (rather than taking its default).
+  bool WasGiven(absl::string_view name) const;
+
+  const Struct& values() const { return values_; }
+
+ private:
+  const Value& Get(absl::string_view name) const;
+
+  Struct values_;
+  std::vector<std::string> given_;
+};
+
+}  // namespace gymrpc::envs
+
+#endif  // GYMRPC_ENVS_KWARGS_H_

@@ -1,0 +1,65 @@
+// The registry of environment ids (Gym-style "Name-vN") and how to make each one. Registration
+// is explicit (RegisterToyTextEnvs(registry)), never through static initialisers, which the
+// linker silently drops from static libraries.
+#ifndef GYMRPC_ENVS_REGISTRY_H_
+#define GYMRPC_ENVS_REGISTRY_H_
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "envs/env.h"
+#include "envs/kwargs.h"
+
+namespace gymrpc::envs {
+
+// What the registry knows of an id before any environment is made.
+struct EnvSpec {
+  std::string id;  // "Taxi-v3": a name, "-v", a version number.
+  std::string description;
+  std::optional<int> max_episode_steps;  // The TimeLimit; nullopt means none.
+  std::optional<double> reward_threshold;
+  std::vector<std::string> render_modes;  // "ansi", "rgb_array".
+  std::vector<KwargSpec> kwargs;
+};
+
+// Builds the raw environment from validated kwargs; `render_mode` is "" or one of the spec's
+// render modes. Returns InvalidArgument for kwargs that are well-typed but inconsistent.
+using EnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(
+    const Kwargs& kwargs, const std::string& render_mode)>;
+
+class Registry {
+ public:
+  // AlreadyExists for an id registered twice, InvalidArgument for an id not of the form
+  // "Name-vN".
+  absl::Status Register(EnvSpec spec, EnvFactory factory);
+
+  // Every spec, ordered by id.
+  std::vector<const EnvSpec*> List() const;
+  // NotFound, naming the registered versions or ids, for an unknown id.
+  absl::StatusOr<const EnvSpec*> Find(absl::string_view id) const;
+
+  // Makes `id` as gymnasium.make does: validates the kwargs and the render mode, builds the
+  // environment and wraps it in the time limit (the spec's, or `max_episode_steps` when given)
+  // and in OrderEnforcing (reset before step, no step after the end, actions checked against
+  // the action space).
+  absl::StatusOr<std::unique_ptr<Env>> Make(absl::string_view id, const Struct& kwargs = {},
+                                            const std::string& render_mode = "",
+                                            std::optional<int> max_episode_steps = {}) const;
+
+ private:
+  struct Entry {
+    EnvSpec spec;
+    EnvFactory factory;
+  };
+  std::map<std::string, Entry, std::less<>> entries_;
+};
+
+}  // namespace gymrpc::envs
+
+#endif  // GYMRPC_ENVS_REGISTRY_H_

@@ -1,0 +1,12 @@
+# The daemon: a library with the service (also used by the tests), and the executable.
+add_library(gymrpc_server_lib
+  env_handlers.cc
+  env_service.cc
+  session_store.cc
+)
+target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_envs gymrpc_wire gymrpc_proto glog::glog)
+gymrpc_set_warnings(gymrpc_server_lib)
+
+add_executable(gymrpc-server main.cc)
+target_link_libraries(gymrpc-server PRIVATE gymrpc_server_lib gflags gRPC::grpc++_reflection)
+gymrpc_set_warnings(gymrpc-server)

@@ -1,0 +1,156 @@
+#include "server/env_handlers.h"
+
+#include <mutex>
+#include <variant>
+
+#include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+#include "glog/logging.h"
+#include "wire/convert.h"
+
+namespace gymrpc::server {
+namespace {
+
+v1::KwargType KwargTypeToProto(envs::KwargType type) {
+  switch (type) {
+    case envs::KwargType::kBool:
+      return v1::KWARG_TYPE_BOOL;
+    case envs::KwargType::kInt:
+      return v1::KWARG_TYPE_INT;
+    case envs::KwargType::kDouble:
+      return v1::KWARG_TYPE_DOUBLE;
+    case envs::KwargType::kString:
+      return v1::KWARG_TYPE_STRING;
+    case envs::KwargType::kDoubleList:
+      return v1::KWARG_TYPE_DOUBLE_LIST;
+    case envs::KwargType::kStringList:
+      return v1::KWARG_TYPE_STRING_LIST;
+  }
+  return v1::KWARG_TYPE_UNSPECIFIED;
+}
+
+// The spec of `env` as made: the registry's entry with the environment's own spaces.
+void SpecToProto(const envs::EnvSpec& spec, const envs::Env& env,
+                 std::optional<int> max_episode_steps, v1::EnvSpec* proto) {
+  proto->set_id(spec.id);
+  proto->set_description(spec.description);
+  wire::SpaceToProto(env.observation_space(), proto->mutable_observation_space());
+  wire::SpaceToProto(env.action_space(), proto->mutable_action_space());
+  if (max_episode_steps) proto->set_max_episode_steps(*max_episode_steps);
+  if (spec.reward_threshold) proto->set_reward_threshold(*spec.reward_threshold);
+  for (const std::string& mode : spec.render_modes) proto->add_render_modes(mode);
+  for (const envs::KwargSpec& kwarg : spec.kwargs) {
+    v1::KwargSpec* out = proto->add_kwargs();
+    out->set_name(kwarg.name);
+    out->set_type(KwargTypeToProto(kwarg.type));
+    wire::ValueToProto(kwarg.default_value, out->mutable_default_value());
+    out->set_description(kwarg.description);
+    for (const std::string& choice : kwarg.choices) out->add_choices(choice);
+    if (kwarg.min) out->set_min(*kwarg.min);
+    if (kwarg.max) out->set_max(*kwarg.max);
+  }
+  proto->set_has_transition_model(env.transition_model() != nullptr);
+}
+
+}  // namespace
+
+EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions)
+    : registry_(registry), sessions_(sessions) {
+  for (const envs::EnvSpec* spec : registry_.List()) {
+    // The spaces of an id depend on its kwargs; the listing shows those of the defaults.
+    absl::StatusOr<std::unique_ptr<envs::Env>> env = registry_.Make(spec->id);
+    if (!env.ok()) {
+      LOG(ERROR) << spec->id << " cannot be made with its default kwargs: " << env.status();
+      continue;
+    }
+    SpecToProto(*spec, **env, spec->max_episode_steps, listing_.add_envs());
+  }
+}
+
+absl::Status EnvHandlers::ListEnvs(const v1::ListEnvsRequest&,
+                                   v1::ListEnvsResponse* response) const {
+  *response = listing_;
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse* response) {
+  if (request.env_id().empty()) {
+    return absl::InvalidArgumentError(
+        "env_id is empty: name an environment, e.g. \"Taxi-v3\" "
+        "(ListEnvs lists them all)");
+  }
+  ASSIGN_OR_RETURN(const envs::EnvSpec* spec, registry_.Find(request.env_id()));
+  std::optional<int> max_episode_steps = spec->max_episode_steps;
+  if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
+  ASSIGN_OR_RETURN(std::unique_ptr<envs::Env> env,
+                   registry_.Make(request.env_id(), wire::StructFromProto(request.kwargs()),
+                                  request.render_mode(), max_episode_steps));
+  SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
+  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env)));
+  response->set_handle(std::move(handle));
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::Reset(const v1::ResetRequest& request, v1::ResetResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  const Struct options = wire::StructFromProto(request.options());
+  const std::optional<uint64_t> seed =
+      request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
+  std::lock_guard lock(session->mu);
+  ASSIGN_OR_RETURN(ResetResult result, session->env->Reset(seed, options));
+  wire::TensorToProto(result.observation, response->mutable_observation());
+  wire::StructToProto(result.info, response->mutable_info());
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::Step(const v1::StepRequest& request, v1::StepResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  if (!request.has_action()) {
+    return absl::InvalidArgumentError("action is missing: set StepRequest.action to a tensor");
+  }
+  ASSIGN_OR_RETURN(Tensor action, wire::TensorFromProto(request.action(), "action"));
+  std::lock_guard lock(session->mu);
+  ASSIGN_OR_RETURN(StepResult result, session->env->Step(action));
+  wire::TensorToProto(result.observation, response->mutable_observation());
+  response->set_reward(result.reward);
+  response->set_terminated(result.terminated);
+  response->set_truncated(result.truncated);
+  wire::StructToProto(result.info, response->mutable_info());
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::Render(const v1::RenderRequest& request, v1::RenderResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  std::lock_guard lock(session->mu);
+  ASSIGN_OR_RETURN(RenderFrame frame, session->env->Render());
+  if (auto* text = std::get_if<std::string>(&frame)) {
+    response->set_ansi(std::move(*text));
+  } else {
+    wire::TensorToProto(std::get<Tensor>(frame), response->mutable_rgb_array());
+  }
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::Close(const v1::CloseRequest& request, v1::CloseResponse*) {
+  if (request.handle().empty()) {
+    return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
+  }
+  return sessions_.Remove(request.handle());
+}
+
+absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest& request,
+                                             v1::GetTransitionModelResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  // The model is built with the environment and never changes, so no lock is needed.
+  const TransitionModel* model = session->env->transition_model();
+  if (model == nullptr) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(session->env_id,
+                     " has no transition model (its spec says has_transition_model: false); "
+                     "only discrete environments publish one"));
+  }
+  wire::TransitionModelToProto(*model, response);
+  return absl::OkStatus();
+}
+
+}  // namespace gymrpc::server

@@ -1,0 +1,36 @@
+// EnvHandlers: what each RPC does, from request message to response message, with no gRPC
+// runtime in sight. The gRPC service (env_service.h) is a thin adapter over it, and the fuzzer
+// and tests can drive the same code directly.
+#ifndef GYMRPC_SERVER_ENV_HANDLERS_H_
+#define GYMRPC_SERVER_ENV_HANDLERS_H_
+
+#include "absl/status/status.h"
+#include "envs/registry.h"
+#include "gymrpc/v1/env_service.pb.h"
+#include "server/session_store.h"
+
+namespace gymrpc::server {
+
+class EnvHandlers {
+ public:
+  // Both must outlive the handlers. The registry's specs are listed once, here.
+  EnvHandlers(const envs::Registry& registry, SessionStore& sessions);
+
+  absl::Status ListEnvs(const v1::ListEnvsRequest& request, v1::ListEnvsResponse* response) const;
+  absl::Status Make(const v1::MakeRequest& request, v1::MakeResponse* response);
+  absl::Status Reset(const v1::ResetRequest& request, v1::ResetResponse* response);
+  absl::Status Step(const v1::StepRequest& request, v1::StepResponse* response);
+  absl::Status Render(const v1::RenderRequest& request, v1::RenderResponse* response);
+  absl::Status Close(const v1::CloseRequest& request, v1::CloseResponse* response);
+  absl::Status GetTransitionModel(const v1::GetTransitionModelRequest& request,
+                                  v1::GetTransitionModelResponse* response);
+
+ private:
+  const envs::Registry& registry_;
+  SessionStore& sessions_;
+  v1::ListEnvsResponse listing_;
+};
+
+}  // namespace gymrpc::server
+
+#endif  // GYMRPC_SERVER_ENV_HANDLERS_H_

@@ -1,0 +1,123 @@
+// gymrpc-server: serves the registered environments over gRPC until SIGINT or SIGTERM, then
+// drains (new calls get UNAVAILABLE for --drain_seconds, calls in flight finish) and exits 0.
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "envs/registry.h"
+#include "envs/toy_text/register_toy_text.h"
+#include "gflags/gflags.h"
+#include "glog/logging.h"
+#include "server/env_handlers.h"
+#include "server/env_service.h"
+#include "server/session_store.h"
+
+DEFINE_string(host, "127.0.0.1",
+              "Address to listen on. The default serves this machine only; listening on another "
+              "interface (e.g. 0.0.0.0) exposes the server to the network.");
+DEFINE_int32(port, 50051, "Port to listen on; 0 lets the kernel pick a free one.");
+DEFINE_int32(max_envs, 1024, "Maximum number of live environments; Make beyond it fails.");
+DEFINE_int32(idle_timeout_seconds, 600,
+             "Close an environment after this many seconds without a call; 0 never does.");
+DEFINE_double(drain_seconds, 1.0,
+              "On SIGINT/SIGTERM, how long to answer new calls with UNAVAILABLE (and health "
+              "checks with NOT_SERVING) before stopping, so that connected clients learn the "
+              "server is going rather than having calls cancelled.");
+DEFINE_int32(shutdown_grace_seconds, 10,
+             "On SIGINT/SIGTERM, how long calls in flight may take before they are cancelled.");
+
+namespace {
+
+std::string HostPort(const std::string& host, int port) {
+  const bool ipv6 = host.find(':') != std::string::npos;
+  return ipv6 ? absl::StrCat("[", host, "]:", port) : absl::StrCat(host, ":", port);
+}
+
+bool ValidFlags() {
+  bool ok = true;
+  auto check = [&ok](bool condition, const char* message) {
+    if (!condition) {
+      std::cerr << "gymrpc-server: " << message << "\n";
+      ok = false;
+    }
+  };
+  check(FLAGS_port >= 0 && FLAGS_port <= 65535, "--port must be in [0, 65535]");
+  check(FLAGS_max_envs > 0, "--max_envs must be positive");
+  check(FLAGS_idle_timeout_seconds >= 0, "--idle_timeout_seconds must be >= 0");
+  check(FLAGS_drain_seconds >= 0, "--drain_seconds must be >= 0");
+  check(FLAGS_shutdown_grace_seconds >= 0, "--shutdown_grace_seconds must be >= 0");
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage("serves reinforcement-learning environments over gRPC");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
+  if (!ValidFlags()) return EXIT_FAILURE;
+
+  // Block the stop signals in every thread (gRPC's threads inherit this mask); main waits for
+  // them with sigwait, so no handler runs in signal context.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  gymrpc::envs::Registry registry;
+  if (absl::Status s = gymrpc::envs::RegisterToyTextEnvs(registry); !s.ok()) {
+    LOG(ERROR) << "registering environments failed: " << s;
+    return EXIT_FAILURE;
+  }
+  gymrpc::server::SessionStore sessions(
+      {.max_sessions = static_cast<size_t>(FLAGS_max_envs),
+       .idle_timeout = std::chrono::seconds(FLAGS_idle_timeout_seconds)});
+  gymrpc::server::EnvHandlers handlers(registry, sessions);
+  gymrpc::server::EnvService service(handlers);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  // gRPC shares ports between processes by default (SO_REUSEPORT): a second server on a busy
+  // port would start and steal half the connections instead of failing.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  int port = 0;
+  builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), grpc::InsecureServerCredentials(),
+                           &port);
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (server == nullptr || port == 0) {
+    LOG(ERROR) << "cannot listen on " << HostPort(FLAGS_host, FLAGS_port)
+               << " (is the port in use, or the address not on this machine?)";
+    return EXIT_FAILURE;
+  }
+  std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
+  LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
+            << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds;
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  LOG(INFO) << "received " << strsignal(signal_number) << "; draining calls in flight";
+  const auto deadline =
+      std::chrono::system_clock::now() + std::chrono::seconds(FLAGS_shutdown_grace_seconds);
+  server->GetHealthCheckService()->SetServingStatus(false);
+  service.StartDraining();
+  std::this_thread::sleep_for(std::chrono::duration<double>(FLAGS_drain_seconds));
+  if (!service.WaitForCallsInFlight(deadline)) {
+    LOG(WARNING) << "calls still in flight after --shutdown_grace_seconds; cancelling them";
+  }
+  server->Shutdown(deadline);
+  server->Wait();
+  LOG(INFO) << "stopped";
+  return EXIT_SUCCESS;
+}

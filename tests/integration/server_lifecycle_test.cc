@@ -1,0 +1,118 @@
+// The daemon's life: the listening line, health and reflection, idle environments closed after
+// their timeout (never before), and a SIGTERM that drains and exits 0.
+#include <gmock/gmock.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "client_cpp/remote_env.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
+#include "tests/integration/server_process.h"
+
+namespace gymrpc::client {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::unique_ptr<testing::ServerProcess> StartOrDie(std::vector<std::string> flags = {}) {
+  absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
+      testing::ServerProcess::Start(std::move(flags));
+  EXPECT_TRUE(server.ok()) << server.status();
+  return server.ok() ? std::move(*server) : nullptr;
+}
+
+std::shared_ptr<grpc::Channel> ChannelTo(const testing::ServerProcess& server) {
+  return grpc::CreateChannel(server.target(), grpc::InsecureChannelCredentials());
+}
+
+TEST(ServerLifecycleTest, ReportsTheRealPortAndServesHealth) {
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  ASSERT_NE(server, nullptr);
+  EXPECT_THAT(server->target(), ::testing::MatchesRegex("127\\.0\\.0\\.1:[1-9][0-9]*"));
+  auto health = grpc::health::v1::Health::NewStub(ChannelTo(*server));
+  grpc::ClientContext context;
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(health->Check(&context, request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+TEST(ServerLifecycleTest, ReflectionListsTheService) {
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  ASSERT_NE(server, nullptr);
+  auto reflection = grpc::reflection::v1alpha::ServerReflection::NewStub(ChannelTo(*server));
+  grpc::ClientContext context;
+  auto stream = reflection->ServerReflectionInfo(&context);
+  grpc::reflection::v1alpha::ServerReflectionRequest request;
+  request.set_list_services("");
+  ASSERT_TRUE(stream->Write(request));
+  stream->WritesDone();
+  grpc::reflection::v1alpha::ServerReflectionResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  std::vector<std::string> names;
+  for (const auto& service : response.list_services_response().service()) {
+    names.push_back(service.name());
+  }
+  EXPECT_THAT(names, ::testing::Contains("gymrpc.v1.EnvService"));
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST(ServerLifecycleTest, IdleEnvironmentsAreClosedAfterTheTimeoutNotBefore) {
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie({"--idle_timeout_seconds=2"});
+  ASSERT_NE(server, nullptr);
+  std::unique_ptr<RemoteEnv> kept = *RemoteEnv::Make(ChannelTo(*server), "Taxi-v3");
+  std::unique_ptr<RemoteEnv> left = *RemoteEnv::Make(ChannelTo(*server), "Taxi-v3");
+  // Calls every 0.5 s keep `kept` alive past the timeout; `left` gets none for 4 s.
+  for (int i = 0; i < 8; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ASSERT_TRUE(kept->Reset(0).ok()) << "after " << (i + 1) * 0.5 << " s";
+  }
+  absl::StatusOr<ResetResult> reset = left->Reset(0);
+  EXPECT_EQ(reset.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(reset.status().message()), HasSubstr("without a call"));
+}
+
+TEST(ServerLifecycleTest, SigtermDrainsAndExitsZero) {
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  ASSERT_NE(server, nullptr);
+  std::shared_ptr<grpc::Channel> channel = ChannelTo(*server);
+  std::unique_ptr<RemoteEnv> env = *RemoteEnv::Make(channel, "Taxi-v3");
+  ASSERT_TRUE(env->Reset(0).ok());
+  std::atomic<bool> stop = false;
+  std::atomic<int> ok_steps = 0;
+  std::atomic<int> unexpected = 0;
+  std::string unexpected_error;
+  std::thread stepper([&] {
+    while (!stop) {
+      absl::StatusOr<StepResult> step = env->Step(int64_t{1});
+      if (step.ok()) {
+        ++ok_steps;
+        if (step->truncated) env->Reset().IgnoreError();
+      } else if (step.status().code() == absl::StatusCode::kUnavailable) {
+        return;  // The server stopped taking calls.
+      } else if (unexpected++ == 0) {
+        unexpected_error = step.status().ToString();
+      }
+    }
+  });
+  while (ok_steps < 50) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(server->Stop(), 0);
+  stop = true;
+  stepper.join();
+  EXPECT_EQ(unexpected, 0) << unexpected_error;
+  EXPECT_EQ(env->Step(int64_t{1}).status().code(), absl::StatusCode::kUnavailable);
+}
+
+TEST(ServerLifecycleTest, BadFlagsAndBusyPortsFailToStart) {
+  EXPECT_FALSE(testing::ServerProcess::Start({"--max_envs=0"}).ok());
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  ASSERT_NE(server, nullptr);
+  const std::string port = server->target().substr(server->target().rfind(':') + 1);
+  EXPECT_FALSE(testing::ServerProcess::Start({"--port=" + port}).ok());
+}
+
+}  // namespace
+}  // namespace gymrpc::client

@@ -1,0 +1,80 @@
+#include "tests/integration/server_process.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+
+extern char** environ;
+
+namespace gymrpc::testing {
+
+absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
+    std::vector<std::string> flags) {
+  int out[2];
+  if (pipe(out) != 0) return absl::InternalError("pipe failed");
+  std::vector<std::string> args = {GYMRPC_SERVER_PATH, "--host=127.0.0.1", "--port=0"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, out[0]);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(out[1]);
+  if (spawned != 0) {
+    close(out[0]);
+    return absl::InternalError(absl::StrCat("cannot start ", argv[0]));
+  }
+
+  // Read stdout until the listening line, with a bounded wait.
+  constexpr char kPrefix[] = "gymrpc-server listening on ";
+  std::string output;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (const size_t end = output.find('\n'); end != std::string::npos) {
+      const std::string line = output.substr(0, end);
+      if (!absl::StartsWith(line, kPrefix)) break;
+      return std::unique_ptr<ServerProcess>(
+          new ServerProcess(pid, out[0], line.substr(sizeof(kPrefix) - 1)));
+    }
+    pollfd fd{out[0], POLLIN, 0};
+    if (poll(&fd, 1, 100) <= 0) continue;
+    char buffer[256];
+    const ssize_t n = read(out[0], buffer, sizeof(buffer));
+    if (n <= 0) break;
+    output.append(buffer, static_cast<size_t>(n));
+  }
+  close(out[0]);
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return absl::InternalError(
+      absl::StrCat("the server did not report listening; it printed: ", output));
+}
+
+int ServerProcess::Stop() {
+  if (stopped_) return exit_code_;
+  stopped_ = true;
+  kill(pid_, SIGTERM);
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  close(stdout_fd_);
+  return exit_code_;
+}
+
+ServerProcess::~ServerProcess() { Stop(); }
+
+}  // namespace gymrpc::testing

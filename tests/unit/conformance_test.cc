@@ -1,0 +1,163 @@
+// The conformance suite, after gymnasium/utils/env_checker.py: every registered environment,
+// made through the registry as a user makes it, must pass each of these.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "envs/registry.h"
+#include "envs/toy_text/register_toy_text.h"
+
+namespace gymrpc::envs {
+namespace {
+
+const Registry& AllEnvs() {
+  static const Registry* registry = [] {
+    auto* r = new Registry;
+    EXPECT_TRUE(RegisterToyTextEnvs(*r).ok());
+    return r;
+  }();
+  return *registry;
+}
+
+std::vector<std::string> AllIds() {
+  std::vector<std::string> ids;
+  for (const EnvSpec* spec : AllEnvs().List()) ids.push_back(spec->id);
+  return ids;
+}
+
+class ConformanceTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<Env> Make(std::optional<int> max_episode_steps = std::nullopt) {
+    const EnvSpec* spec = *AllEnvs().Find(GetParam());
+    const std::string mode = spec->render_modes.empty() ? "" : spec->render_modes.front();
+    absl::StatusOr<std::unique_ptr<Env>> env =
+        AllEnvs().Make(GetParam(), {}, mode, max_episode_steps);
+    EXPECT_TRUE(env.ok()) << env.status();
+    return std::move(*env);
+  }
+};
+
+// Everything observable about one step, to compare runs.
+struct Record {
+  Tensor observation;
+  double reward;
+  bool terminated;
+  bool truncated;
+  Struct info;
+  bool operator==(const Record&) const = default;
+};
+
+std::vector<Record> Rollout(Env& env, uint64_t seed, int steps) {
+  std::vector<Record> records;
+  ResetResult reset = *env.Reset(seed, {});
+  records.push_back({reset.observation, 0.0, false, false, reset.info});
+  Rng actions(seed + 1000);
+  for (int t = 0; t < steps; ++t) {
+    StepResult step = *env.Step(env.action_space().Sample(actions));
+    records.push_back({step.observation, step.reward, step.terminated, step.truncated, step.info});
+    if (step.terminated || step.truncated) {
+      reset = *env.Reset(std::nullopt, {});
+      records.push_back({reset.observation, 0.0, false, false, reset.info});
+    }
+  }
+  return records;
+}
+
+TEST_P(ConformanceTest, TheSameSeedGivesTheSameTrajectoryBitForBit) {
+  std::unique_ptr<Env> a = Make();
+  std::unique_ptr<Env> b = Make();
+  EXPECT_EQ(Rollout(*a, 123, 500), Rollout(*b, 123, 500));
+  // Reseeding the same environment replays it too.
+  EXPECT_EQ(Rollout(*a, 9, 300), Rollout(*a, 9, 300));
+}
+
+TEST_P(ConformanceTest, ObservationsStayInsideTheObservationSpace) {
+  std::unique_ptr<Env> env = Make();
+  for (const Record& r : Rollout(*env, 5, 2000)) {
+    ASSERT_TRUE(env->observation_space().Contains(r.observation))
+        << r.observation.DebugString() << " not in " << env->observation_space().ToString();
+    ASSERT_TRUE(std::isfinite(r.reward));
+  }
+}
+
+TEST_P(ConformanceTest, StepBeforeResetIsRefused) {
+  std::unique_ptr<Env> env = Make();
+  Rng rng(0);
+  EXPECT_EQ(env->Step(env->action_space().Sample(rng)).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
+TEST_P(ConformanceTest, EpisodesAreTruncatedAtTheTimeLimit) {
+  constexpr int kLimit = 7;
+  std::unique_ptr<Env> env = Make(kLimit);
+  Rng rng(1);
+  for (int episode = 0; episode < 20; ++episode) {
+    ASSERT_TRUE(env->Reset(episode, {}).ok());
+    for (int t = 1; t <= kLimit; ++t) {
+      StepResult step = *env->Step(env->action_space().Sample(rng));
+      if (step.terminated) break;
+      ASSERT_EQ(step.truncated, t == kLimit) << "step " << t;
+    }
+  }
+}
+
+TEST_P(ConformanceTest, EveryDeclaredRenderModeDraws) {
+  const EnvSpec* spec = *AllEnvs().Find(GetParam());
+  for (const std::string& mode : spec->render_modes) {
+    std::unique_ptr<Env> env = *AllEnvs().Make(GetParam(), {}, mode);
+    ASSERT_TRUE(env->Reset(0, {}).ok());
+    absl::StatusOr<RenderFrame> frame = env->Render();
+    ASSERT_TRUE(frame.ok()) << frame.status();
+    if (mode == "ansi") {
+      EXPECT_FALSE(std::get<std::string>(*frame).empty());
+    } else if (mode == "rgb_array") {
+      EXPECT_EQ(std::get<Tensor>(*frame).shape().size(), 3u);
+    }
+  }
+}
+
+TEST_P(ConformanceTest, StepsFollowThePublishedTransitionModel) {
+  std::unique_ptr<Env> env = Make();
+  const TransitionModel* model = env->transition_model();
+  if (model == nullptr) GTEST_SKIP() << GetParam() << " publishes no model";
+  ASSERT_EQ(model->num_states(), env->observation_space().n());
+  ASSERT_EQ(model->num_actions(), env->action_space().n());
+  for (int64_t s = 0; s < model->num_states(); ++s) {
+    for (int64_t a = 0; a < model->num_actions(); ++a) {
+      double total = 0.0;
+      for (const Transition& t : model->outcomes(s, a)) total += t.probability;
+      ASSERT_NEAR(total, 1.0, 1e-9) << "s=" << s << " a=" << a;
+    }
+  }
+  Rng rng(2);
+  int64_t state = env->Reset(3, {})->observation.AsInt64(0) - env->observation_space().start();
+  for (int t = 0; t < 3000; ++t) {
+    const Tensor action = env->action_space().Sample(rng);
+    StepResult step = *env->Step(action);
+    const int64_t next = step.observation.AsInt64(0) - env->observation_space().start();
+    const auto& outcomes = model->outcomes(state, action.AsInt64(0) - env->action_space().start());
+    EXPECT_TRUE(std::any_of(outcomes.begin(), outcomes.end(),
+                            [&](const Transition& o) {
+                              return o.next_state == next && o.reward == step.reward &&
+                                     o.terminated == step.terminated;
+                            }))
+        << "s=" << state << " a=" << action.AsInt64(0) << " -> " << next;
+    state = next;
+    if (step.terminated || step.truncated) {
+      state =
+          env->Reset(std::nullopt, {})->observation.AsInt64(0) - env->observation_space().start();
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllRegistered, ConformanceTest, ::testing::ValuesIn(AllIds()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string name = param_info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace gymrpc::envs

@@ -1,0 +1,88 @@
+#include "envs/kwargs.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace gymrpc::envs {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::vector<KwargSpec>& Specs() {
+  static const auto* specs = new std::vector<KwargSpec>{
+      {.name = "slippery", .type = KwargType::kBool, .default_value = false, .description = "s"},
+      {.name = "size", .type = KwargType::kInt, .default_value = 4, .description = "n", .min = 2},
+      {.name = "reward",
+       .type = KwargType::kDouble,
+       .default_value = -1.0,
+       .description = "r",
+       .min = -10,
+       .max = 10},
+      {.name = "preset",
+       .type = KwargType::kString,
+       .default_value = "a",
+       .description = "p",
+       .choices = {"a", "b"}},
+      {.name = "probs",
+       .type = KwargType::kDoubleList,
+       .default_value = List{1.0},
+       .description = "q",
+       .min = 0,
+       .max = 1},
+      {.name = "rows", .type = KwargType::kStringList, .default_value = List{}, .description = "m"},
+  };
+  return *specs;
+}
+
+std::string ErrorOf(const Struct& given) {
+  absl::StatusOr<Kwargs> parsed = Kwargs::Parse("Test-v0", Specs(), given);
+  EXPECT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.status().code(), absl::StatusCode::kInvalidArgument);
+  return std::string(parsed.status().message());
+}
+
+TEST(KwargsTest, DefaultsFillWhatIsNotGiven) {
+  absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("Test-v0", Specs(), {{"size", 7}});
+  ASSERT_TRUE(kwargs.ok()) << kwargs.status();
+  EXPECT_EQ(kwargs->GetInt("size"), 7);
+  EXPECT_TRUE(kwargs->WasGiven("size"));
+  EXPECT_FALSE(kwargs->WasGiven("reward"));
+  EXPECT_EQ(kwargs->GetDouble("reward"), -1.0);
+  EXPECT_FALSE(kwargs->GetBool("slippery"));
+  EXPECT_EQ(kwargs->GetString("preset"), "a");
+  EXPECT_EQ(kwargs->GetDoubleList("probs"), std::vector<double>{1.0});
+  EXPECT_TRUE(kwargs->GetStringList("rows").empty());
+}
+
+TEST(KwargsTest, AnExplicitNullTakesTheDefaultAsPythonsNoneDoes) {
+  absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("Test-v0", Specs(), {{"reward", Value()}});
+  ASSERT_TRUE(kwargs.ok()) << kwargs.status();
+  EXPECT_FALSE(kwargs->WasGiven("reward"));
+  EXPECT_EQ(kwargs->GetDouble("reward"), -1.0);
+}
+
+TEST(KwargsTest, UnknownKeyNamesTheKeyAndTheAcceptedOnes) {
+  const std::string message = ErrorOf({{"slipery", true}});
+  EXPECT_THAT(message, HasSubstr("Test-v0"));
+  EXPECT_THAT(message, HasSubstr("unknown kwarg 'slipery'"));
+  EXPECT_THAT(message, HasSubstr("slippery, size, reward, preset, probs, rows"));
+}
+
+TEST(KwargsTest, WrongTypesAreRefusedWithTheExpectedType) {
+  EXPECT_THAT(ErrorOf({{"slippery", 1}}), HasSubstr("'slippery' must be a bool"));
+  EXPECT_THAT(ErrorOf({{"size", 2.5}}), HasSubstr("'size' must be a int"));
+  EXPECT_THAT(ErrorOf({{"reward", "high"}}), HasSubstr("'reward' must be a double"));
+  EXPECT_THAT(ErrorOf({{"probs", List{1.0, "x"}}}), HasSubstr("'probs' must be a list of double"));
+  EXPECT_THAT(ErrorOf({{"rows", List{"ab", 3}}}), HasSubstr("'rows' must be a list of string"));
+}
+
+TEST(KwargsTest, ValuesOutOfRangeOrChoiceAreRefused) {
+  EXPECT_THAT(ErrorOf({{"size", 1}}), HasSubstr("'size' must be >= 2, got 1"));
+  EXPECT_THAT(ErrorOf({{"reward", 11.0}}), HasSubstr("'reward' must be in [-10, 10], got 11"));
+  EXPECT_THAT(ErrorOf({{"probs", List{0.5, 1.5}}}), HasSubstr("'probs' must be in [0, 1]"));
+  EXPECT_THAT(ErrorOf({{"preset", "c"}}), HasSubstr("'preset' must be one of a, b"));
+  EXPECT_THAT(ErrorOf({{"reward", std::numeric_limits<double>::quiet_NaN()}}), HasSubstr("finite"));
+}
+
+}  // namespace
+}  // namespace gymrpc::envs

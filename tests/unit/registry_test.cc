@@ -1,0 +1,157 @@
+// The registry and the wrappers every made environment gets: kwargs validation, render modes,
+// the time limit and OrderEnforcing.
+#include "envs/registry.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "envs/order_enforcing.h"
+#include "envs/time_limit.h"
+
+namespace gymrpc::envs {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Counts up by the action; terminates when the count reaches `goal`.
+class CounterEnv : public Env {
+ public:
+  explicit CounterEnv(int64_t goal) : goal_(goal) {}
+  const Space& observation_space() const override { return observation_space_; }
+  const Space& action_space() const override { return action_space_; }
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
+    count_ = 0;
+    return ResetResult{Tensor::Scalar(count_), {}};
+  }
+  absl::StatusOr<StepResult> Step(const Tensor& action) override {
+    count_ += action.AsInt64(0);
+    return StepResult{Tensor::Scalar(count_), 1.0, count_ >= goal_, false, {}};
+  }
+  absl::StatusOr<RenderFrame> Render() override { return RenderFrame(std::to_string(count_)); }
+
+ private:
+  int64_t goal_;
+  int64_t count_ = 0;
+  Space observation_space_ = Space::Discrete(1000);
+  Space action_space_ = Space::Discrete(3);
+};
+
+Registry MakeRegistry() {
+  Registry registry;
+  EnvSpec spec{.id = "Counter-v1",
+               .description = "counts",
+               .max_episode_steps = 5,
+               .render_modes = {"ansi"},
+               .kwargs = {{.name = "goal",
+                           .type = KwargType::kInt,
+                           .default_value = 100,
+                           .description = "the count that ends the episode",
+                           .min = 1}}};
+  EXPECT_TRUE(registry
+                  .Register(spec,
+                            [](const Kwargs& kwargs,
+                               const std::string&) -> absl::StatusOr<std::unique_ptr<Env>> {
+                              return std::make_unique<CounterEnv>(kwargs.GetInt("goal"));
+                            })
+                  .ok());
+  return registry;
+}
+
+TEST(RegistryTest, UnknownIdsAreNotFoundAndNameWhatExists) {
+  const Registry registry = MakeRegistry();
+  absl::StatusOr<const EnvSpec*> other_version = registry.Find("Counter-v0");
+  EXPECT_EQ(other_version.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(other_version.status().message()),
+              HasSubstr("versions of Counter here: Counter-v1"));
+  absl::StatusOr<const EnvSpec*> unknown = registry.Find("Nothing-v0");
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(unknown.status().message()), HasSubstr("registered ids: Counter-v1"));
+  EXPECT_EQ(registry.Make("Nope").status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST(RegistryTest, RegistrationRefusesBadAndDuplicateIds) {
+  Registry registry = MakeRegistry();
+  auto factory = [](const Kwargs&, const std::string&) -> absl::StatusOr<std::unique_ptr<Env>> {
+    return std::make_unique<CounterEnv>(1);
+  };
+  EXPECT_EQ(registry.Register({.id = "Counter-v1"}, factory).code(),
+            absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(registry.Register({.id = "NoVersion"}, factory).code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(registry.List().size(), 1u);
+}
+
+TEST(RegistryTest, MakeValidatesKwargsRenderModeAndTimeLimit) {
+  const Registry registry = MakeRegistry();
+  EXPECT_EQ(registry.Make("Counter-v1", {{"goal", 0}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  absl::StatusOr<std::unique_ptr<Env>> rgb = registry.Make("Counter-v1", {}, "rgb_array");
+  EXPECT_EQ(rgb.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(rgb.status().message()), HasSubstr("declared render modes: ansi"));
+  EXPECT_EQ(registry.Make("Counter-v1", {}, "", 0).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(RegistryTest, MadeEnvironmentsTruncateAtTheLimit) {
+  const Registry registry = MakeRegistry();
+  std::unique_ptr<Env> env = *registry.Make("Counter-v1");
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  for (int i = 1; i <= 5; ++i) {
+    absl::StatusOr<StepResult> step = env->Step(Tensor::Scalar(int64_t{1}));
+    ASSERT_TRUE(step.ok()) << step.status();
+    EXPECT_FALSE(step->terminated);
+    EXPECT_EQ(step->truncated, i == 5) << "step " << i;
+  }
+  absl::StatusOr<StepResult> after = env->Step(Tensor::Scalar(int64_t{1}));
+  EXPECT_EQ(after.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(after.status().message()), HasSubstr("truncated after 5 steps"));
+  ASSERT_TRUE(env->Reset(std::nullopt, {}).ok());
+  EXPECT_TRUE(env->Step(Tensor::Scalar(int64_t{1})).ok());
+}
+
+TEST(RegistryTest, MaxEpisodeStepsOverridesTheSpec) {
+  const Registry registry = MakeRegistry();
+  std::unique_ptr<Env> env = *registry.Make("Counter-v1", {}, "", 2);
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  EXPECT_FALSE(env->Step(Tensor::Scalar(int64_t{0}))->truncated);
+  EXPECT_TRUE(env->Step(Tensor::Scalar(int64_t{0}))->truncated);
+}
+
+TEST(OrderEnforcingTest, StepBeforeResetAndAfterTerminationAreRefused) {
+  const Registry registry = MakeRegistry();
+  std::unique_ptr<Env> env = *registry.Make("Counter-v1", {{"goal", 2}}, "ansi");
+  EXPECT_EQ(env->Step(Tensor::Scalar(int64_t{1})).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(env->Render().status().code(), absl::StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  EXPECT_TRUE(env->Step(Tensor::Scalar(int64_t{2}))->terminated);
+  absl::StatusOr<StepResult> after = env->Step(Tensor::Scalar(int64_t{1}));
+  EXPECT_EQ(after.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(after.status().message()), HasSubstr("terminated after 1 steps"));
+}
+
+TEST(OrderEnforcingTest, ARefusedActionDoesNotAdvanceTheEnvironment) {
+  const Registry registry = MakeRegistry();
+  std::unique_ptr<Env> env = *registry.Make("Counter-v1", {}, "ansi");
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  ASSERT_TRUE(env->Step(Tensor::Scalar(int64_t{2})).ok());
+  absl::StatusOr<StepResult> refused = env->Step(Tensor::Scalar(int64_t{3}));
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(env->Step(Tensor::Scalar(1.0)).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(std::get<std::string>(*env->Render()), "2");
+  // The refused steps did not count towards the time limit either.
+  for (int i = 2; i <= 4; ++i) EXPECT_FALSE(env->Step(Tensor::Scalar(int64_t{0}))->truncated);
+  EXPECT_TRUE(env->Step(Tensor::Scalar(int64_t{0}))->truncated);
+}
+
+TEST(OrderEnforcingTest, RenderWithoutARenderModeSaysWhichToChoose) {
+  const Registry registry = MakeRegistry();
+  std::unique_ptr<Env> env = *registry.Make("Counter-v1");
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  absl::StatusOr<RenderFrame> frame = env->Render();
+  EXPECT_EQ(frame.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(frame.status().message()), HasSubstr("render_mode one of: ansi"));
+}
+
+}  // namespace
+}  // namespace gymrpc::envs
