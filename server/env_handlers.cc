@@ -87,6 +87,7 @@ absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse*
                                   request.render_mode(), max_episode_steps));
   SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env)));
+  VLOG(1) << "made " << spec->id << " " << handle;
   response->set_handle(std::move(handle));
   return absl::OkStatus();
 }
@@ -135,7 +136,9 @@ absl::Status EnvHandlers::Close(const v1::CloseRequest& request, v1::CloseRespon
   if (request.handle().empty()) {
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
-  return sessions_.Remove(request.handle());
+  RETURN_IF_ERROR(sessions_.Remove(request.handle()));
+  VLOG(1) << "closed " << request.handle();
+  return absl::OkStatus();
 }
 
 absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest& request,
