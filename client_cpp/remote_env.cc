@@ -59,10 +59,6 @@ RemoteEnv::~RemoteEnv() {
   if (!closed_) Close().IgnoreError();
 }
 
-std::unique_ptr<grpc::ClientContext> RemoteEnv::NewContext() const {
-  return ContextWithTimeout(options_.timeout);
-}
-
 absl::Status RemoteEnv::CheckOpen() const {
   if (closed_) {
     return absl::FailedPreconditionError(
@@ -78,7 +74,8 @@ absl::StatusOr<ResetResult> RemoteEnv::Reset(std::optional<uint64_t> seed, const
   if (seed) request.set_seed(*seed);
   wire::StructToProto(options, request.mutable_options());
   v1::ResetResponse response;
-  RETURN_IF_ERROR(wire::FromGrpcStatus(stub_->Reset(NewContext().get(), request, &response)));
+  RETURN_IF_ERROR(wire::FromGrpcStatus(
+      stub_->Reset(ContextWithTimeout(options_.timeout).get(), request, &response)));
   ASSIGN_OR_RETURN(Tensor observation,
                    wire::TensorFromProto(response.observation(), "observation"));
   return ResetResult{std::move(observation), wire::StructFromProto(response.info())};
@@ -90,7 +87,8 @@ absl::StatusOr<StepResult> RemoteEnv::Step(const Tensor& action) {
   request.set_handle(handle_);
   wire::TensorToProto(action, request.mutable_action());
   v1::StepResponse response;
-  RETURN_IF_ERROR(wire::FromGrpcStatus(stub_->Step(NewContext().get(), request, &response)));
+  RETURN_IF_ERROR(wire::FromGrpcStatus(
+      stub_->Step(ContextWithTimeout(options_.timeout).get(), request, &response)));
   ASSIGN_OR_RETURN(Tensor observation,
                    wire::TensorFromProto(response.observation(), "observation"));
   return StepResult{std::move(observation), response.reward(), response.terminated(),
@@ -102,7 +100,8 @@ absl::StatusOr<RenderFrame> RemoteEnv::Render() {
   v1::RenderRequest request;
   request.set_handle(handle_);
   v1::RenderResponse response;
-  RETURN_IF_ERROR(wire::FromGrpcStatus(stub_->Render(NewContext().get(), request, &response)));
+  RETURN_IF_ERROR(wire::FromGrpcStatus(
+      stub_->Render(ContextWithTimeout(options_.timeout).get(), request, &response)));
   if (response.has_rgb_array()) {
     ASSIGN_OR_RETURN(Tensor image, wire::TensorFromProto(response.rgb_array(), "rgb_array"));
     return RenderFrame(std::move(image));
@@ -116,7 +115,8 @@ absl::Status RemoteEnv::Close() {
   request.set_handle(handle_);
   v1::CloseResponse response;
   closed_ = true;
-  return wire::FromGrpcStatus(stub_->Close(NewContext().get(), request, &response));
+  return wire::FromGrpcStatus(
+      stub_->Close(ContextWithTimeout(options_.timeout).get(), request, &response));
 }
 
 absl::StatusOr<TransitionModel> RemoteEnv::GetTransitionModel() {
@@ -124,8 +124,8 @@ absl::StatusOr<TransitionModel> RemoteEnv::GetTransitionModel() {
   v1::GetTransitionModelRequest request;
   request.set_handle(handle_);
   v1::GetTransitionModelResponse response;
-  RETURN_IF_ERROR(
-      wire::FromGrpcStatus(stub_->GetTransitionModel(NewContext().get(), request, &response)));
+  RETURN_IF_ERROR(wire::FromGrpcStatus(
+      stub_->GetTransitionModel(ContextWithTimeout(options_.timeout).get(), request, &response)));
   return wire::TransitionModelFromProto(response);
 }
 

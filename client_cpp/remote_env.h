@@ -74,8 +74,6 @@ class RemoteEnv final : public Env {
   RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options, std::string handle,
             v1::EnvSpec spec, Space observation_space, Space action_space);
 
-  // A context whose deadline is the options' timeout from now.
-  std::unique_ptr<grpc::ClientContext> NewContext() const;
   absl::Status CheckOpen() const;
 
   std::shared_ptr<grpc::Channel> channel_;
