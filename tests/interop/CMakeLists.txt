@@ -1,0 +1,36 @@
+# Interop tests: Python clients, on the stubs generated from proto/, against the real
+# gymrpc-server. They need Debian's interpreter, which has python3-grpcio, python3-protobuf and
+# python3-numpy.
+if(NOT GYMRPC_SYSTEM_PYTHON)
+  message(WARNING "/usr/bin/python3 not found: the Python interop tests are not registered")
+  return()
+endif()
+if(NOT TARGET gymrpc_python_stubs)
+  message(WARNING "the Python stubs are not generated: the Python interop tests are not "
+                  "registered")
+  return()
+endif()
+
+# CTest runs no build, so a fixture brings the stubs up to date (a no-op when they are) before
+# any test imports them.
+add_test(NAME interop.python_stubs
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --config $<CONFIG>
+                 --target gymrpc_python_stubs)
+set_tests_properties(interop.python_stubs PROPERTIES FIXTURES_SETUP gymrpc_python_stubs)
+
+add_test(NAME interop.taxi_python
+         COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/taxi_interop_test.py)
+set_tests_properties(
+  interop.taxi_python
+  PROPERTIES ENVIRONMENT "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>"
+             FIXTURES_REQUIRED gymrpc_python_stubs
+             TIMEOUT 120)
+
+add_test(NAME interop.examples
+         COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.py)
+set_tests_properties(
+  interop.examples
+  PROPERTIES ENVIRONMENT
+             "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>;GYMRPC_CPP_EXAMPLE=$<TARGET_FILE:random_agent>;GYMRPC_PY_EXAMPLE=${PROJECT_SOURCE_DIR}/examples/random_agent.py"
+             FIXTURES_REQUIRED gymrpc_python_stubs
+             TIMEOUT 120)

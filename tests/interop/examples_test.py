@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Runs the C++ and the Python random agents end to end against one server.
+
+The examples are the first code a user runs, so they are tested as a user
+runs them: as programs, by exit code and output. Run by CTest
+(tests/interop/CMakeLists.txt), which sets GYMRPC_SERVER, GYMRPC_CPP_EXAMPLE
+(build/examples/random_agent), GYMRPC_PY_EXAMPLE (examples/random_agent.py)
+and PYTHONPATH (the generated stubs, which the Python agent inherits).
+"""
+
+import itertools
+import re
+import socket
+import subprocess
+import sys
+import unittest
+
+# The server fixture is the one the Taxi interop test uses.
+from taxi_interop_test import ServerProcess, path_from_env
+
+EXAMPLE_TIMEOUT_SECONDS = 60
+SEED = 7
+# One 5x5 Taxi frame: the top border, five rows of the map, the bottom border.
+TAXI_FRAME = re.compile(r"^\+-{9}\+\n(?:\|.*\|\n){5}\+-{9}\+$", re.MULTILINE)
+EPISODE_END = re.compile(
+    r"^episode ended after \d+ steps \((terminated|truncated)\), "
+    r"return -?\d+(\.\d+)?$", re.MULTILINE)
+
+
+class ExamplesTest(unittest.TestCase):
+    """The agents share one server, as two users of a deployment would."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.cpp_agent = [path_from_env("GYMRPC_CPP_EXAMPLE")]
+        # The interpreter running this test is the one with grpc and numpy.
+        cls.python_agent = [sys.executable, path_from_env("GYMRPC_PY_EXAMPLE")]
+        # Last, so that nothing can fail after the server starts and leave it
+        # running (tearDownClass is skipped when setUpClass fails).
+        cls.server = ServerProcess(path_from_env("GYMRPC_SERVER"))
+
+    @classmethod
+    def tearDownClass(cls):
+        exit_code = cls.server.stop()
+        if exit_code != 0:
+            raise AssertionError(f"gymrpc-server exited with {exit_code} on "
+                                 "SIGTERM, not 0")
+
+    def run_agent(self, agent, *flags):
+        """Runs an agent with `flags`, bounded, and returns its result."""
+        return subprocess.run(agent + list(flags), capture_output=True,
+                              text=True, timeout=EXAMPLE_TIMEOUT_SECONDS,
+                              check=False)
+
+    def play(self, agent):
+        """Plays the seeded episode with an agent; returns its stdout."""
+        result = self.run_agent(agent, f"--target={self.server.target}",
+                                f"--seed={SEED}")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return result.stdout
+
+    def assert_plays_taxi(self, output):
+        """Asserts that an agent's output tells a whole Taxi episode.
+
+        Returns the frames and the episode-end line, to compare agents.
+        """
+        self.assertIn("Taxi-v3: observations Discrete(500), "
+                      "actions Discrete(6)", output)
+        self.assertIn(f"reset(seed={SEED}) -> ", output)
+        # The frame after reset and the one when the episode ended.
+        frames = TAXI_FRAME.findall(output)
+        self.assertEqual(len(frames), 2, output)
+        episode_end = EPISODE_END.search(output)
+        self.assertIsNotNone(episode_end, output)
+        return frames, episode_end.group(0)
+
+    def test_cpp_agent_plays_an_episode(self):
+        self.assert_plays_taxi(self.play(self.cpp_agent))
+
+    def test_python_agent_plays_an_episode(self):
+        self.assert_plays_taxi(self.play(self.python_agent))
+
+    def test_agents_play_the_same_seeded_episode(self):
+        # Both draw their actions from numpy's default_rng(seed), the
+        # generator the server's environments also use.
+        self.assertEqual(
+            self.assert_plays_taxi(self.play(self.python_agent)),
+            self.assert_plays_taxi(self.play(self.cpp_agent)))
+
+    def test_agents_report_rpc_errors(self):
+        # A bound socket that never listens: connections to it are refused.
+        with socket.socket() as closed_port:
+            closed_port.bind(("127.0.0.1", 0))
+            unreachable = f"127.0.0.1:{closed_port.getsockname()[1]}"
+            cases = [
+                ([f"--target={unreachable}"], "UNAVAILABLE"),
+                ([f"--target={self.server.target}", "--env=Taxi-v2"],
+                 "NOT_FOUND"),
+            ]
+            for agent, (flags, code) in itertools.product(
+                    [self.cpp_agent, self.python_agent], cases):
+                with self.subTest(agent=agent[-1], flags=flags):
+                    result = self.run_agent(agent, *flags)
+                    self.assertEqual(result.returncode, 1, result.stdout)
+                    self.assertIn(code, result.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
