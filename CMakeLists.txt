@@ -22,6 +22,12 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(glog CONFIG REQUIRED)
 find_package(gflags CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Bullet through pkg-config: Debian's BulletConfig.cmake is broken, and bullet-float64 brings
+# the -DBT_USE_DOUBLE_PRECISION that must match the library.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 find_program(GYMRPC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(GRPC_PYTHON_PLUGIN grpc_python_plugin)
@@ -34,6 +40,7 @@ add_subdirectory(server)
 add_subdirectory(client_cpp)
 add_subdirectory(client_python)
 add_subdirectory(examples)
+add_subdirectory(bench)
 
 if(GYMRPC_BUILD_TESTS)
   enable_testing()

@@ -53,7 +53,7 @@ class Space {
   // when bounded, normally when unbounded, exponentially when bounded on one side.
   Tensor Sample(Rng& rng) const;
 
-  // "Discrete(6)", "Box(-1.0, 1.0, (1,), float32)", "MultiDiscrete([3 2])".
+  // "Discrete(6)", "Box(-1, 1, (1,), float32)", "MultiDiscrete([3 2])".
   std::string ToString() const;
 
   friend bool operator==(const Space& a, const Space& b);

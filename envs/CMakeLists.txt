@@ -2,8 +2,9 @@
 add_library(gymrpc_envs
   kwargs.cc
   order_enforcing.cc
-  render/ansi.cc
   registry.cc
+  render/ansi.cc
+  render/canvas.cc
   time_limit.cc
   toy_text/grid_world.cc
   toy_text/register_toy_text.cc
@@ -11,3 +12,5 @@ add_library(gymrpc_envs
 )
 target_link_libraries(gymrpc_envs PUBLIC gymrpc_common)
 gymrpc_set_warnings(gymrpc_envs)
+
+add_subdirectory(physics)

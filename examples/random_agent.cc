@@ -4,26 +4,18 @@
 #include <iostream>
 #include <string>
 
-#include "absl/strings/match.h"
 #include "client_cpp/remote_env.h"
+#include "gflags/gflags.h"
 
-namespace {
-
-// The value of --name=value in argv, or `fallback`.
-std::string Flag(int argc, char** argv, const std::string& name, const std::string& fallback) {
-  const std::string prefix = "--" + name + "=";
-  for (int i = 1; i < argc; ++i) {
-    if (absl::StartsWith(argv[i], prefix)) return argv[i] + prefix.size();
-  }
-  return fallback;
-}
-
-}  // namespace
+DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");
+DEFINE_string(env, "Taxi-v3", "the environment to play (one that renders ansi)");
+DEFINE_uint64(seed, 42, "seeds the reset and the random actions");
 
 int main(int argc, char** argv) {
-  const std::string target = Flag(argc, argv, "target", "127.0.0.1:50051");
-  const std::string env_id = Flag(argc, argv, "env", "Taxi-v3");
-  const uint64_t seed = std::stoull(Flag(argc, argv, "seed", "42"));
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  const std::string& target = FLAGS_target;
+  const std::string& env_id = FLAGS_env;
+  const uint64_t seed = FLAGS_seed;
 
   auto env = gymrpc::client::RemoteEnv::Make(target, env_id, {}, {.render_mode = "ansi"});
   if (!env.ok()) {

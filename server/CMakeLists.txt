@@ -4,7 +4,7 @@ add_library(gymrpc_server_lib
   env_service.cc
   session_store.cc
 )
-target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_envs gymrpc_wire gymrpc_proto glog::glog)
+target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_physics gymrpc_wire gymrpc_proto glog::glog)
 gymrpc_set_warnings(gymrpc_server_lib)
 
 add_executable(gymrpc-server main.cc)

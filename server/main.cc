@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
 #include "gflags/gflags.h"
@@ -75,9 +76,12 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   gymrpc::envs::Registry registry;
-  if (absl::Status s = gymrpc::envs::RegisterToyTextEnvs(registry); !s.ok()) {
-    LOG(ERROR) << "registering environments failed: " << s;
-    return EXIT_FAILURE;
+  for (const absl::Status& s :
+       {gymrpc::envs::RegisterToyTextEnvs(registry), gymrpc::envs::RegisterPhysicsEnvs(registry)}) {
+    if (!s.ok()) {
+      LOG(ERROR) << "registering environments failed: " << s;
+      return EXIT_FAILURE;
+    }
   }
   gymrpc::server::SessionStore sessions(
       {.max_sessions = static_cast<size_t>(FLAGS_max_envs),

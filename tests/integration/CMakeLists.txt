@@ -8,7 +8,7 @@ add_dependencies(gymrpc_server_process gymrpc-server)
 gymrpc_set_warnings(gymrpc_server_process)
 
 gymrpc_add_test(NAME remote_env_test SOURCES remote_env_test.cc
-                LIBS gymrpc_client gymrpc_envs gymrpc_server_process)
+                LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME server_errors_test SOURCES server_errors_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME server_lifecycle_test SOURCES server_lifecycle_test.cc

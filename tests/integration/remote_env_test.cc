@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
 #include "tests/integration/server_process.h"
@@ -97,6 +98,35 @@ TEST_F(RemoteEnvTest, TaxiOverTheWireMatchesTaxiInProcess) {
     }
   }
   EXPECT_TRUE(remote->Close().ok());
+}
+
+TEST_F(RemoteEnvTest, PhysicsOverTheWireMatchesPhysicsInProcess) {
+  envs::Registry registry;
+  ASSERT_TRUE(envs::RegisterPhysicsEnvs(registry).ok());
+  for (const char* id : {"CartPole-v1", "Pendulum-v1", "PendulumCart-v0", "Elevator-v0"}) {
+    std::unique_ptr<envs::Env> local = *registry.Make(id, {}, "rgb_array");
+    std::unique_ptr<RemoteEnv> remote = MakeOrDie(id, {}, {.render_mode = "rgb_array"});
+    ASSERT_NE(remote, nullptr);
+    ASSERT_EQ(remote->Reset(5)->observation, local->Reset(5, {})->observation) << id;
+    Rng actions(5);
+    for (int t = 0; t < 40; ++t) {
+      const Tensor action = remote->action_space().Sample(actions);
+      absl::StatusOr<StepResult> r = remote->Step(action);
+      absl::StatusOr<StepResult> l = local->Step(action);
+      ASSERT_TRUE(r.ok() && l.ok()) << id << ": " << r.status() << " " << l.status();
+      ASSERT_EQ(r->observation, l->observation) << id << " step " << t;
+      ASSERT_EQ(r->reward, l->reward);
+      ASSERT_EQ(r->info, l->info);
+      if (r->terminated || r->truncated) break;
+    }
+    // The frame travels as raw (H, W, 3) bytes, identical to the local one.
+    absl::StatusOr<RenderFrame> frame = remote->Render();
+    ASSERT_TRUE(frame.ok()) << frame.status();
+    const Tensor& image = std::get<Tensor>(*frame);
+    EXPECT_EQ(image.dtype(), DType::kUint8);
+    EXPECT_EQ(image.shape().size(), 3u);
+    EXPECT_EQ(image, std::get<Tensor>(*local->Render())) << id;
+  }
 }
 
 TEST_F(RemoteEnvTest, TheTransitionModelTravelsWhole) {

@@ -124,6 +124,31 @@ TEST_F(ServerErrorsTest, BadActionsAreRefusedAndChangeNothing) {
   EXPECT_TRUE(env->Step(int64_t{1}).ok());
 }
 
+TEST_F(ServerErrorsTest, BadContinuousActionsAreRefusedAndChangeNothing) {
+  absl::StatusOr<std::unique_ptr<RemoteEnv>> made = RemoteEnv::Make(channel_, "Pendulum-v1");
+  ASSERT_TRUE(made.ok()) << made.status();
+  RemoteEnv& env = **made;
+  const Tensor start = env.Reset(1)->observation;
+  const double inf = std::numeric_limits<double>::infinity();
+  auto action = [](double a) { return Tensor::Vector(std::vector<double>{a}); };
+  ExpectError(env.Step(action(std::nan(""))).status(), absl::StatusCode::kInvalidArgument,
+              "action[0] is NaN");
+  ExpectError(env.Step(action(inf)).status(), absl::StatusCode::kInvalidArgument,
+              "action[0] is infinite");
+  ExpectError(env.Step(action(2.5)).status(), absl::StatusCode::kInvalidArgument,
+              "outside Box(-2, 2, (1,), float32)");
+  ExpectError(env.Step(Tensor::Vector(std::vector<double>{0.0, 0.0})).status(),
+              absl::StatusCode::kInvalidArgument, "needs shape (1,)");
+  ExpectError(env.Step(Tensor::Vector(std::vector<int64_t>{1})).status(),
+              absl::StatusCode::kInvalidArgument, "float32 or float64");
+  // The refused steps did not move the pendulum: a fresh reset-and-step agrees with this one.
+  absl::StatusOr<StepResult> step = env.Step(action(0.5));
+  ASSERT_TRUE(step.ok()) << step.status();
+  absl::StatusOr<std::unique_ptr<RemoteEnv>> twin = RemoteEnv::Make(channel_, "Pendulum-v1");
+  ASSERT_EQ((*twin)->Reset(1)->observation, start);
+  EXPECT_EQ((*twin)->Step(action(0.5))->observation, step->observation);
+}
+
 TEST_F(ServerErrorsTest, OrderMistakesAreFailedPreconditions) {
   std::unique_ptr<RemoteEnv> env = MakeTaxi();
   ASSERT_NE(env, nullptr);

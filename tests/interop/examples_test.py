@@ -9,10 +9,13 @@ and PYTHONPATH (the generated stubs, which the Python agent inherits).
 """
 
 import itertools
+import pathlib
 import re
 import socket
+import struct
 import subprocess
 import sys
+import tempfile
 import unittest
 
 # The server fixture is the one the Taxi interop test uses.
@@ -35,6 +38,8 @@ class ExamplesTest(unittest.TestCase):
         cls.cpp_agent = [path_from_env("GYMRPC_CPP_EXAMPLE")]
         # The interpreter running this test is the one with grpc and numpy.
         cls.python_agent = [sys.executable, path_from_env("GYMRPC_PY_EXAMPLE")]
+        cls.renderer = [path_from_env("GYMRPC_RENDER_EXAMPLE")]
+        cls.pid_baseline = [path_from_env("GYMRPC_PID_EXAMPLE")]
         # Last, so that nothing can fail after the server starts and leave it
         # running (tearDownClass is skipped when setUpClass fails).
         cls.server = ServerProcess(path_from_env("GYMRPC_SERVER"))
@@ -103,6 +108,41 @@ class ExamplesTest(unittest.TestCase):
                     result = self.run_agent(agent, *flags)
                     self.assertEqual(result.returncode, 1, result.stdout)
                     self.assertIn(code, result.stderr)
+
+    def test_render_episode_writes_the_frames_it_receives(self):
+        with tempfile.TemporaryDirectory() as out:
+            frames = pathlib.Path(out) / "cartpole"
+            result = self.run_agent(
+                self.renderer, f"--target={self.server.target}",
+                "--env=CartPole-v1", f"--seed={SEED}", "--steps=12",
+                f"--out={frames}")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            written = sorted(frames.glob("frame_*.png"))
+            # The frame after reset, then one per step (a random CartPole
+            # episode may end before the 12 steps).
+            steps = int(re.search(r"after (\d+) steps", result.stdout)[1])
+            self.assertEqual(len(written), steps + 1, result.stdout)
+            self.assertGreater(steps, 0)
+            for png in written:
+                header = png.read_bytes()[:24]
+                self.assertEqual(header[:8], b"\x89PNG\r\n\x1a\n", png)
+                width, height = struct.unpack(">II", header[16:24])
+                self.assertEqual((width, height), (600, 400), png)
+
+    def test_pid_baseline_holds_the_pendulum_for_whole_episodes(self):
+        result = self.run_agent(self.pid_baseline,
+                                f"--target={self.server.target}",
+                                "--env=PendulumCart-v0", "--seeds=2")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        # Every episode lasts its full 1500 steps: the PID never drops the
+        # pole, and keeps it in the reward band most of the time.
+        episodes = re.findall(r"^seed \d+: return (\S+) in (\d+) steps$",
+                              result.stdout, re.MULTILINE)
+        self.assertEqual(len(episodes), 2, result.stdout)
+        for episode_return, steps in episodes:
+            self.assertEqual(int(steps), 1500)
+            self.assertGreater(float(episode_return), 750)
+        self.assertIn("PendulumCart-v0 mode=pid: mean return", result.stdout)
 
 
 if __name__ == "__main__":

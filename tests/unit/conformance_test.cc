@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
 
@@ -16,6 +17,7 @@ const Registry& AllEnvs() {
   static const Registry* registry = [] {
     auto* r = new Registry;
     EXPECT_TRUE(RegisterToyTextEnvs(*r).ok());
+    EXPECT_TRUE(RegisterPhysicsEnvs(*r).ok());
     return r;
   }();
   return *registry;
@@ -24,6 +26,15 @@ const Registry& AllEnvs() {
 std::vector<std::string> AllIds() {
   std::vector<std::string> ids;
   for (const EnvSpec* spec : AllEnvs().List()) ids.push_back(spec->id);
+  return ids;
+}
+
+// The ids whose environments publish a transition model (for their default kwargs).
+std::vector<std::string> IdsWithModels() {
+  std::vector<std::string> ids;
+  for (const std::string& id : AllIds()) {
+    if ((*AllEnvs().Make(id))->transition_model() != nullptr) ids.push_back(id);
+  }
   return ids;
 }
 
@@ -38,6 +49,8 @@ class ConformanceTest : public ::testing::TestWithParam<std::string> {
     return std::move(*env);
   }
 };
+
+class TransitionModelConformanceTest : public ConformanceTest {};
 
 // Everything observable about one step, to compare runs.
 struct Record {
@@ -118,10 +131,17 @@ TEST_P(ConformanceTest, EveryDeclaredRenderModeDraws) {
   }
 }
 
-TEST_P(ConformanceTest, StepsFollowThePublishedTransitionModel) {
+// "CartPole-v1" -> "CartPole_v1": test names allow no dashes.
+std::string TestName(const ::testing::TestParamInfo<std::string>& param_info) {
+  std::string name = param_info.param;
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+TEST_P(TransitionModelConformanceTest, StepsFollowThePublishedModel) {
   std::unique_ptr<Env> env = Make();
   const TransitionModel* model = env->transition_model();
-  if (model == nullptr) GTEST_SKIP() << GetParam() << " publishes no model";
+  ASSERT_NE(model, nullptr);
   ASSERT_EQ(model->num_states(), env->observation_space().n());
   ASSERT_EQ(model->num_actions(), env->action_space().n());
   for (int64_t s = 0; s < model->num_states(); ++s) {
@@ -152,12 +172,9 @@ TEST_P(ConformanceTest, StepsFollowThePublishedTransitionModel) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllRegistered, ConformanceTest, ::testing::ValuesIn(AllIds()),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) {
-                           std::string name = param_info.param;
-                           std::replace(name.begin(), name.end(), '-', '_');
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllRegistered, ConformanceTest, ::testing::ValuesIn(AllIds()), TestName);
+INSTANTIATE_TEST_SUITE_P(WithModels, TransitionModelConformanceTest,
+                         ::testing::ValuesIn(IdsWithModels()), TestName);
 
 }  // namespace
 }  // namespace gymrpc::envs

@@ -1,0 +1,275 @@
+#include "envs/physics/cart_pole.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "envs/physics/bullet_world.h"
+#include "envs/render/canvas.h"
+
+namespace gymrpc::envs {
+namespace {
+
+constexpr char kId[] = "CartPole-v1";
+constexpr double kGravity = 9.8;
+constexpr double kCartMass = 1.0;
+constexpr double kPoleMass = 0.1;
+constexpr double kHalfLength = 0.5;  // Gymnasium's `length`: half the pole's length.
+constexpr double kForce = 10.0;
+constexpr double kTau = 0.02;
+constexpr double kXThreshold = 2.4;
+constexpr double kThetaThreshold = 12 * 2 * std::numbers::pi / 360;
+constexpr double kDefaultLow = -0.05;
+constexpr double kDefaultHigh = 0.05;
+constexpr int kCart = 0;
+constexpr int kPole = 1;
+
+// Gymnasium's frame: 600x400 pixels showing x in [-2.4, 2.4] at 125 pixels per metre; the
+// track 100 pixels above the bottom edge; a 50x30 cart, a 10-pixel-wide pole drawn from 7.5
+// pixels above the cart's centre.
+constexpr int kWidth = 600;
+constexpr int kHeight = 400;
+constexpr double kScale = kWidth / (2 * kXThreshold);
+constexpr double kTrackY = 100.0;
+constexpr double kCartWidth = 50.0;
+constexpr double kCartHeight = 30.0;
+constexpr double kPoleWidth = 10.0;
+constexpr double kAxleOffset = kCartHeight / 4.0;
+
+// The cart on a prismatic joint along world x, the pole a uniform rod of length
+// 2 * kHalfLength on a revolute joint about world y at the cart's centre. A positive joint angle
+// turns the rod from +z towards +x, which is Gymnasium's theta.
+btMultiBody* AddCartPole(BulletWorld& world) {
+  auto body = std::make_unique<btMultiBody>(/*n_links=*/2, /*mass=*/0.0, btVector3(0, 0, 0),
+                                            /*fixedBase=*/true, /*canSleep=*/false);
+  // The cart only translates, so its inertia never enters the dynamics; a 0.4 x 0.3 x 0.24 m
+  // box (the frame's cart) keeps it physical.
+  const btVector3 cart_inertia =
+      kCartMass / 12.0 *
+      btVector3(0.3 * 0.3 + 0.24 * 0.24, 0.4 * 0.4 + 0.24 * 0.24, 0.4 * 0.4 + 0.3 * 0.3);
+  body->setupPrismatic(kCart, kCartMass, cart_inertia, /*parent=*/-1, btQuaternion::getIdentity(),
+                       btVector3(1, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0),
+                       /*disableParentCollision=*/true);
+  // A thin rod along its link's z: m (2 l)^2 / 12 = m l^2 / 3 about its centre across the rod,
+  // which makes the inertia about the hinge 4/3 m l^2, Gymnasium's 4/3 factor.
+  const double rod_inertia = kPoleMass * kHalfLength * kHalfLength / 3.0;
+  body->setupRevolute(kPole, kPoleMass, btVector3(rod_inertia, rod_inertia, 0.0), kCart,
+                      btQuaternion::getIdentity(), btVector3(0, 1, 0), btVector3(0, 0, 0),
+                      btVector3(0, 0, kHalfLength), /*disableParentCollision=*/true);
+  body->finalizeMultiDof();
+  return world.AddMultiBody(std::move(body));
+}
+
+// Gymnasium's maybe_parse_reset_bounds, refusing unknown options as well.
+absl::StatusOr<std::pair<double, double>> ParseResetBounds(const Struct& options) {
+  double low = kDefaultLow;
+  double high = kDefaultHigh;
+  for (const auto& [name, value] : options) {
+    if (name != "low" && name != "high") {
+      return absl::InvalidArgumentError(
+          absl::StrCat(kId, ": unknown reset option '", name, "'; accepted options: low, high"));
+    }
+    if (!value.is_number() || !std::isfinite(value.number_value())) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          kId, ": reset option '", name, "' must be a finite number, got ", value.DebugString()));
+    }
+    (name == "low" ? low : high) = value.number_value();
+  }
+  if (low > high) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(kId, ": reset option low (", low, ") must not exceed high (", high, ")"));
+  }
+  return std::pair{low, high};
+}
+
+Tensor Observation(const CartPoleState& s) {
+  return Tensor(DType::kFloat32, {4},
+                std::vector<float>{static_cast<float>(s.x), static_cast<float>(s.x_dot),
+                                   static_cast<float>(s.theta), static_cast<float>(s.theta_dot)});
+}
+
+Space ObservationSpace() {
+  const double f32_max = std::numeric_limits<float>::max();
+  const std::vector<double> high = {2 * kXThreshold, f32_max, 2 * kThetaThreshold, f32_max};
+  std::vector<double> low;
+  for (double h : high) low.push_back(-h);
+  return Space::Box(low, high, {4});
+}
+
+}  // namespace
+
+CartPoleEnv::CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward,
+                         std::string render_mode)
+    : EnvBase(std::move(render_mode)),
+      integrator_(integrator),
+      continuous_(continuous),
+      sutton_barto_reward_(sutton_barto_reward),
+      observation_space_(ObservationSpace()),
+      action_space_(continuous ? Space::Box(-1.0, 1.0, {1}) : Space::Discrete(2)),
+      // One internal step per env step: Gymnasium's update is one Euler step of tau.
+      world_(std::make_unique<BulletWorld>(kGravity, kTau)),
+      body_(AddCartPole(*world_)) {}
+
+CartPoleEnv::~CartPoleEnv() = default;
+
+CartPoleState CartPoleEnv::state() const {
+  return {body_->getJointPos(kCart), body_->getJointVel(kCart), body_->getJointPos(kPole),
+          body_->getJointVel(kPole)};
+}
+
+void CartPoleEnv::set_state(const CartPoleState& s) {
+  body_->setJointPos(kCart, s.x);
+  body_->setJointVel(kCart, s.x_dot);
+  body_->setJointPos(kPole, s.theta);
+  body_->setJointVel(kPole, s.theta_dot);
+  has_state_ = true;
+}
+
+absl::StatusOr<ResetResult> CartPoleEnv::Reset(std::optional<uint64_t> seed,
+                                               const Struct& options) {
+  absl::StatusOr<std::pair<double, double>> bounds = ParseResetBounds(options);
+  if (!bounds.ok()) return bounds.status();
+  SeedIfGiven(seed);
+  const auto [low, high] = *bounds;
+  // Four draws in Gymnasium's order (numpy's uniform of size 4).
+  CartPoleState s;
+  s.x = rng().Uniform(low, high);
+  s.x_dot = rng().Uniform(low, high);
+  s.theta = rng().Uniform(low, high);
+  s.theta_dot = rng().Uniform(low, high);
+  set_state(s);
+  terminated_ = false;
+  return ResetResult{Observation(s), {}};
+}
+
+absl::StatusOr<StepResult> CartPoleEnv::Step(const Tensor& action) {
+  const double force =
+      continuous_ ? kForce * action.AsDouble(0) : (action.AsInt64(0) == 1 ? kForce : -kForce);
+  const CartPoleState before = state();
+  body_->clearForcesAndTorques();
+  body_->addJointTorque(kCart, force);
+  // Bullet's step: the accelerations at `before`, velocities v + tau * a, then positions
+  // advanced with the new velocities (semi-implicit Euler).
+  world_->Step(kTau);
+  CartPoleState after = state();
+  if (integrator_ == CartPoleIntegrator::kEuler) {
+    // Gymnasium's explicit Euler keeps Bullet's velocities (its x_dot + tau * xacc) but
+    // advances the positions with the velocities from before the step.
+    after.x = before.x + kTau * before.x_dot;
+    after.theta = before.theta + kTau * before.theta_dot;
+    body_->setJointPos(kCart, after.x);
+    body_->setJointPos(kPole, after.theta);
+  }
+
+  const bool terminated = after.x < -kXThreshold || after.x > kXThreshold ||
+                          after.theta < -kThetaThreshold || after.theta > kThetaThreshold;
+  double reward;
+  if (!terminated) {
+    reward = sutton_barto_reward_ ? 0.0 : 1.0;
+  } else if (!terminated_) {
+    terminated_ = true;  // The pole just fell.
+    reward = sutton_barto_reward_ ? -1.0 : 1.0;
+  } else {
+    reward = sutton_barto_reward_ ? -1.0 : 0.0;
+  }
+  return StepResult{Observation(after), reward, terminated, false, {}};
+}
+
+absl::StatusOr<RenderFrame> CartPoleEnv::Render() {
+  if (render_mode() != "rgb_array") {
+    return absl::FailedPreconditionError(
+        absl::StrCat(kId, ": render() needs render_mode \"rgb_array\" at make time"));
+  }
+  if (!has_state_) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(kId, ": render() before reset(): there is no state to draw"));
+  }
+  const CartPoleState s = state();
+  Canvas canvas(kWidth, kHeight, Color{255, 255, 255});
+  // Gymnasium draws with y up from the bottom edge and flips; canvas y = kHeight - that y.
+  auto at = [](double x, double y_up) { return Point{x, kHeight - y_up}; };
+  const double cart_x = s.x * kScale + kWidth / 2.0;
+  canvas.FillRect(at(cart_x - kCartWidth / 2, kTrackY - kCartHeight / 2),
+                  at(cart_x + kCartWidth / 2, kTrackY + kCartHeight / 2), Color{0, 0, 0});
+
+  // The pole's rectangle in its own frame (along +y up), turned by theta clockwise on screen.
+  const double pole_length = kScale * 2 * kHalfLength;
+  const double c = std::cos(s.theta);
+  const double sn = std::sin(s.theta);
+  const double axle_y = kTrackY + kAxleOffset;
+  std::vector<Point> pole;
+  for (auto [u, v] : {std::pair{-kPoleWidth / 2, -kPoleWidth / 2},
+                      {-kPoleWidth / 2, pole_length - kPoleWidth / 2},
+                      {kPoleWidth / 2, pole_length - kPoleWidth / 2},
+                      {kPoleWidth / 2, -kPoleWidth / 2}}) {
+    pole.push_back(at(cart_x + u * c + v * sn, axle_y - u * sn + v * c));
+  }
+  canvas.FillPolygon(pole, Color{202, 152, 101});
+  // Gymnasium truncates the axle's centre and radius to whole pixels (the centre of pixel
+  // (i, j) is at (i + 0.5, j + 0.5)).
+  canvas.FillCircle(at(std::trunc(cart_x) + 0.5, std::trunc(axle_y) + 0.5),
+                    std::trunc(kPoleWidth / 2), Color{129, 132, 203});
+  // The track: the one-pixel row at y = kTrackY, across the frame.
+  canvas.FillRect(at(0, kTrackY), at(kWidth, kTrackY + 1), Color{0, 0, 0});
+  return RenderFrame(canvas.ToTensor());
+}
+
+EnvSpec CartPoleSpec() {
+  return EnvSpec{
+      .id = kId,
+      .description =
+          "Gymnasium's cart-pole on Bullet: keep a pole hinged on a cart upright by pushing the "
+          "cart left or right. Box(4) float32 observations [cart position, cart velocity, pole "
+          "angle, pole angular velocity]; Discrete(2) actions push left/right with 10 N (or a "
+          "continuous Box(1) force fraction). +1 per step; terminated when |x| > 2.4 or the "
+          "pole tilts past 12 degrees; 500 steps at most. Trajectories match Gymnasium's "
+          "equations for either of its integrators.",
+      .max_episode_steps = 500,
+      .reward_threshold = 475.0,
+      .render_modes = {"rgb_array"},
+      .kwargs =
+          {
+              {.name = "kinematics_integrator",
+               .type = KwargType::kString,
+               .default_value = Value("euler"),
+               .description = "Gymnasium's integrator: \"euler\" (positions advance with the "
+                              "velocities before the step) or \"semi-implicit euler\" "
+                              "(velocities first, then positions with them)",
+               .choices = {"euler", "semi-implicit euler"}},
+              {.name = "continuous",
+               .type = KwargType::kBool,
+               .default_value = Value(false),
+               .description = "actions are Box(-1, 1, (1,)) and push with 10 N times the action "
+                              "instead of Discrete(2)"},
+              {.name = "sutton_barto_reward",
+               .type = KwargType::kBool,
+               .default_value = Value(false),
+               .description = "Gymnasium 1.0's option: reward 0 per step and -1 on the "
+                              "terminating step, instead of +1 per step"},
+          },
+  };
+}
+
+absl::StatusOr<std::unique_ptr<Env>> MakeCartPole(const Kwargs& kwargs,
+                                                  const std::string& render_mode) {
+  if (!render_mode.empty() && render_mode != "rgb_array") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        kId, ": render_mode must be \"rgb_array\" or none, got \"", render_mode, "\""));
+  }
+  const std::string& name = kwargs.GetString("kinematics_integrator");
+  if (name != "euler" && name != "semi-implicit euler") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        kId, ": kwarg 'kinematics_integrator' must be one of euler, semi-implicit euler; got \"",
+        name, "\""));
+  }
+  const CartPoleIntegrator integrator =
+      name == "euler" ? CartPoleIntegrator::kEuler : CartPoleIntegrator::kSemiImplicitEuler;
+  std::unique_ptr<Env> env = std::make_unique<CartPoleEnv>(
+      integrator, kwargs.GetBool("continuous"), kwargs.GetBool("sutton_barto_reward"), render_mode);
+  return env;
+}
+
+}  // namespace gymrpc::envs

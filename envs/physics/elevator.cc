@@ -1,0 +1,351 @@
+#include "envs/physics/elevator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "envs/physics/elevator_render.h"
+
+namespace gymrpc::envs {
+namespace {
+
+constexpr char kContinuousId[] = "Elevator-v0";
+constexpr char kDiscreteId[] = "ElevatorDiscrete-v0";
+constexpr int kMaxEpisodeSteps = 700;
+constexpr int kMaxFloors = 100;
+// The buffers stop the car this far beyond the extreme floors; the observation allows a further
+// kPositionHeadroom for the buffer constraint's compliance.
+constexpr double kOvertravel = 1.0;
+constexpr double kPositionHeadroom = 0.5;
+// The counterweight balances the car with this fraction of its rated load aboard.
+constexpr double kCounterweightBalance = 0.5;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+ElevatorDriveTrain DriveTrainFor(const ElevatorConfig& config) {
+  ElevatorDriveTrain drive;
+  drive.gear_ratio = config.gear_ratio;
+  drive.counterweight_mass =
+      drive.car_mass + kCounterweightBalance * config.capacity * config.passenger_mass;
+  const auto [lowest, highest] = std::minmax_element(config.floors.begin(), config.floors.end());
+  drive.lower_buffer = *lowest * config.floor_height - kOvertravel;
+  drive.upper_buffer = *highest * config.floor_height + kOvertravel;
+  return drive;
+}
+
+Space ObservationSpace(const ElevatorConfig& config, const ElevatorDriveTrain& drive) {
+  const auto [lowest, highest] = std::minmax_element(config.floors.begin(), config.floors.end());
+  const double low_setpoint = *lowest * config.floor_height;
+  const double high_setpoint = *highest * config.floor_height;
+  const double m = ElevatorEnv::kMaxTorque;
+  return Space::Box({low_setpoint, drive.lower_buffer - kPositionHeadroom, -kInfinity, -kInfinity,
+                     -m, m, config.gear_ratio, low_setpoint},
+                    {high_setpoint, drive.upper_buffer + kPositionHeadroom, kInfinity, kInfinity,
+                     -m, m, config.gear_ratio, high_setpoint},
+                    {8});
+}
+
+Space ActionSpace(const ElevatorConfig& config) {
+  if (!config.torque_levels.empty()) {
+    return Space::Discrete(static_cast<int64_t>(config.torque_levels.size()));
+  }
+  return Space::Box(-ElevatorEnv::kMaxTorque, ElevatorEnv::kMaxTorque, {1});
+}
+
+}  // namespace
+
+ElevatorEnv::ElevatorEnv(ElevatorConfig config, std::string render_mode)
+    : EnvBase(std::move(render_mode)),
+      config_(std::move(config)),
+      drive_(DriveTrainFor(config_)),
+      schedule_(config_.floors, config_.floor_height, config_.dwell_time, config_.setpoint_speed,
+                config_.setpoint_acceleration, config_.profile),
+      observation_space_(ObservationSpace(config_, drive_)),
+      action_space_(ActionSpace(config_)),
+      pid_(config_.pid, kControlPeriod, kMaxTorque) {}
+
+std::string ElevatorEnv::id() const {
+  return config_.torque_levels.empty() ? kContinuousId : kDiscreteId;
+}
+
+absl::StatusOr<ResetResult> ElevatorEnv::Reset(std::optional<uint64_t> seed,
+                                               const Struct& options) {
+  std::optional<int> initial;
+  for (const auto& [name, value] : options) {
+    if (name != "passengers") {
+      return absl::InvalidArgumentError(absl::StrCat(id(), ": unknown reset option '", name,
+                                                     "'; the only reset option is 'passengers'"));
+    }
+    const bool whole = value.is_number() && std::isfinite(value.number_value()) &&
+                       value.number_value() == std::trunc(value.number_value());
+    if (!whole || value.number_value() < 0 || value.number_value() > config_.capacity) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(id(), ": reset option 'passengers' must be an integer in [0, ",
+                       config_.capacity, "] (the capacity), got ", value.DebugString()));
+    }
+    initial = static_cast<int>(value.number_value());
+  }
+  SeedIfGiven(seed);
+  passengers_.emplace(static_cast<int>(config_.floors.size()), config_.capacity, initial, rng());
+  model_ = std::make_unique<ElevatorModel>(drive_, schedule_.Height(0), LoadAt(0.0));
+  pid_.Reset();
+  steps_ = 0;
+  acceleration_ = 0.0;
+  last_torque_ = 0.0;
+  return ResetResult{Observation(), Info(0.0, 0.0)};
+}
+
+absl::StatusOr<StepResult> ElevatorEnv::Step(const Tensor& action) {
+  const double time = static_cast<double>(steps_) * kControlPeriod;
+  const SetpointSample setpoint = schedule_.At(time);
+  const double velocity = model_->car_velocity();
+  const double pid_torque =
+      pid_.Update(setpoint.position - model_->car_position(), setpoint.velocity - velocity);
+  double torque = 0.0;
+  if (config_.mode == ElevatorMode::kPid) {
+    torque = pid_torque;
+  } else {
+    const double commanded = config_.torque_levels.empty()
+                                 ? action.AsDouble(0)
+                                 : config_.torque_levels[static_cast<size_t>(action.AsInt64(0))];
+    torque = config_.mode == ElevatorMode::kResidual
+                 ? std::clamp(pid_torque + commanded, -kMaxTorque, kMaxTorque)
+                 : commanded;
+  }
+
+  model_->Step(torque, kControlPeriod);
+  ++steps_;
+  acceleration_ = (model_->car_velocity() - velocity) / kControlPeriod;
+  last_torque_ = torque;
+  const double next_time = static_cast<double>(steps_) * kControlPeriod;
+  // Passengers move at control-step boundaries: from the first one at or after boarding time.
+  if (const double load = LoadAt(next_time); load != model_->load()) model_->SetLoad(load);
+
+  const double error = std::abs(model_->car_position() - schedule_.At(next_time).position);
+  double reward = -config_.position_weight * error;
+  if (std::abs(acceleration_) > config_.acceleration_limit) reward -= config_.acceleration_penalty;
+  return StepResult{Observation(), reward, false, false, Info(pid_torque, torque)};
+}
+
+double ElevatorEnv::LoadAt(double time) const {
+  return passengers_->PassengersAt(schedule_, time) * config_.passenger_mass;
+}
+
+Tensor ElevatorEnv::Observation() const {
+  const double time = static_cast<double>(steps_) * kControlPeriod;
+  return Tensor(DType::kFloat32, {8},
+                std::vector<float>{
+                    static_cast<float>(schedule_.At(time).position),
+                    static_cast<float>(model_->car_position()),
+                    static_cast<float>(model_->car_velocity()),
+                    static_cast<float>(acceleration_),
+                    static_cast<float>(-kMaxTorque),
+                    static_cast<float>(kMaxTorque),
+                    static_cast<float>(config_.gear_ratio),
+                    static_cast<float>(schedule_.At(time + kControlPeriod).position),
+                });
+}
+
+Struct ElevatorEnv::Info(double pid_torque, double torque) const {
+  const double time = static_cast<double>(steps_) * kControlPeriod;
+  const int floor_index = schedule_.At(time).floor_index;
+  return {
+      {"pid_torque", Value(pid_torque)},
+      {"torque", Value(torque)},
+      {"load", Value(model_->load())},
+      {"passengers", Value(passengers_->PassengersAt(schedule_, time))},
+      {"floor_index", Value(floor_index)},
+      {"target_floor", Value(config_.floors[static_cast<size_t>(floor_index)])},
+      {"time", Value(time)},
+  };
+}
+
+absl::StatusOr<RenderFrame> ElevatorEnv::Render() {
+  if (render_mode() != "rgb_array") {
+    return absl::FailedPreconditionError(
+        absl::StrCat(id(), ": render() needs render_mode \"rgb_array\" at make time"));
+  }
+  if (model_ == nullptr) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(id(), ": render() before reset(): there is no state to draw"));
+  }
+  ElevatorScene scene;
+  scene.floor_heights.reserve(config_.floors.size());
+  for (double floor : config_.floors) scene.floor_heights.push_back(floor * config_.floor_height);
+  scene.floor_height = config_.floor_height;
+  scene.lower_buffer = drive_.lower_buffer;
+  scene.upper_buffer = drive_.upper_buffer;
+  scene.car_position = model_->car_position();
+  scene.sheave_angle = model_->sheave_angle();
+  scene.setpoint = schedule_.At(static_cast<double>(steps_) * kControlPeriod).position;
+  scene.torque = last_torque_;
+  const double rated_load = config_.capacity * config_.passenger_mass;
+  scene.load_fraction = rated_load > 0 ? model_->load() / rated_load : 0.0;
+  return RenderFrame(RenderElevator(scene));
+}
+
+namespace {
+
+std::vector<KwargSpec> ElevatorKwargs(bool discrete) {
+  auto number = [](const char* name, double value, double min, double max,
+                   const char* description) {
+    return KwargSpec{.name = name,
+                     .type = KwargType::kDouble,
+                     .default_value = Value(value),
+                     .description = description,
+                     .min = min,
+                     .max = max};
+  };
+  const ElevatorConfig defaults;
+  List floors;
+  for (double floor : defaults.floors) floors.emplace_back(floor);
+  std::vector<KwargSpec> kwargs = {
+      {.name = "mode",
+       .type = KwargType::kString,
+       .default_value = Value("agent"),
+       .description = "agent: the action is the torque; pid: the reference PID drives and the "
+                      "action is ignored; residual: PID torque + action, clipped to +-50",
+       .choices = {"agent", "pid", "residual"}},
+      {.name = "floors",
+       .type = KwargType::kDoubleList,
+       .default_value = Value(std::move(floors)),
+       .description = "the floors the setpoint visits in turn, starting at the first (1 to 100 "
+                      "entries)",
+       .min = -100.0,
+       .max = 100.0},
+      number("floor_height", defaults.floor_height, 1.0, 10.0, "metres between floors"),
+      number("dwell_time", defaults.dwell_time, 0.0, 60.0,
+             "seconds at each floor; the load changes halfway through"),
+      {.name = "setpoint_profile",
+       .type = KwargType::kString,
+       .default_value = Value("trapezoid"),
+       .description = "trapezoid: the setpoint moves on a trapezoidal speed profile; step: it "
+                      "jumps to the next floor when the move starts",
+       .choices = {"trapezoid", "step"}},
+      number("setpoint_speed", defaults.setpoint_speed, 0.1, 5.0,
+             "the setpoint's cruise speed between floors, m/s"),
+      number("setpoint_acceleration", defaults.setpoint_acceleration, 0.05, 5.0,
+             "the setpoint's acceleration and deceleration between floors, m/s^2"),
+      number("passenger_mass", defaults.passenger_mass, 0.0, 200.0, "kg per passenger"),
+      {.name = "capacity",
+       .type = KwargType::kInt,
+       .default_value = Value(defaults.capacity),
+       .description = "most passengers aboard; the counterweight balances the car half full",
+       .min = 0.0,
+       .max = 20.0},
+      number("gear_ratio", defaults.gear_ratio, 1.0, 100.0, "motor turns per sheave turn"),
+      number("position_weight", defaults.position_weight, 0.0, 1000.0,
+             "reward -position_weight * |position error|"),
+      number("acceleration_penalty", defaults.acceleration_penalty, 0.0, 1000.0,
+             "subtracted from the reward when |acceleration| > acceleration_limit (0: off)"),
+      number("acceleration_limit", defaults.acceleration_limit, 0.0, 100.0,
+             "m/s^2 above which the penalty applies"),
+      number("pid_kp", defaults.pid.kp, 0.0, 10000.0, "reference PID proportional gain, N m per m"),
+      number("pid_ki", defaults.pid.ki, 0.0, 10000.0, "reference PID integral gain, N m per m s"),
+      number("pid_kd", defaults.pid.kd, 0.0, 10000.0, "reference PID derivative gain, N m per m/s"),
+  };
+  if (discrete) {
+    kwargs.push_back(number("torque_step", 10.0, 0.5, 50.0,
+                            "N m between torque levels from -50 to 50; must divide 50"));
+  }
+  return kwargs;
+}
+
+EnvSpec Spec(bool discrete) {
+  return EnvSpec{
+      .id = discrete ? kDiscreteId : kContinuousId,
+      .description = absl::StrCat(
+          "The thesis' electromechanical elevator on Bullet: a motor, gearbox and traction "
+          "sheave move a car and counterweight; follow the position setpoint through floors "
+          "0-4-0-1-3 over 70 s while the load changes at every stop. Box(8) float32 "
+          "observations [setpoint, position, velocity, acceleration, min torque, max torque, "
+          "gear ratio, next setpoint]; ",
+          discrete ? "Discrete torque levels from -50 to 50 N m (torque_step 10: 11 levels)"
+                   : "Box(1) motor torque in [-50, 50] N m",
+          ". Reward -10 |position - setpoint| (optionally minus an acceleration penalty); mode "
+          "pid runs the reference PID. Never terminates; 700 steps of 0.1 s."),
+      .max_episode_steps = kMaxEpisodeSteps,
+      .reward_threshold = std::nullopt,
+      .render_modes = {"rgb_array"},
+      .kwargs = ElevatorKwargs(discrete),
+  };
+}
+
+absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, const std::string& render_mode,
+                                          bool discrete) {
+  const char* id = discrete ? kDiscreteId : kContinuousId;
+  if (!render_mode.empty() && render_mode != "rgb_array") {
+    return absl::InvalidArgumentError(
+        absl::StrCat(id, ": render_mode must be \"rgb_array\" or none, got \"", render_mode, "\""));
+  }
+  ElevatorConfig config;
+  const std::string& mode = kwargs.GetString("mode");
+  config.mode = mode == "pid"        ? ElevatorMode::kPid
+                : mode == "residual" ? ElevatorMode::kResidual
+                                     : ElevatorMode::kAgent;
+  config.floors = kwargs.GetDoubleList("floors");
+  if (config.floors.empty() || config.floors.size() > kMaxFloors) {
+    return absl::InvalidArgumentError(absl::StrCat(id, ": kwarg 'floors' must have 1 to ",
+                                                   kMaxFloors, " entries, got ",
+                                                   config.floors.size()));
+  }
+  config.floor_height = kwargs.GetDouble("floor_height");
+  config.dwell_time = kwargs.GetDouble("dwell_time");
+  config.profile = kwargs.GetString("setpoint_profile") == "step" ? SetpointProfile::kStep
+                                                                  : SetpointProfile::kTrapezoid;
+  config.setpoint_speed = kwargs.GetDouble("setpoint_speed");
+  config.setpoint_acceleration = kwargs.GetDouble("setpoint_acceleration");
+  config.passenger_mass = kwargs.GetDouble("passenger_mass");
+  config.capacity = static_cast<int>(kwargs.GetInt("capacity"));
+  config.gear_ratio = kwargs.GetDouble("gear_ratio");
+  const ElevatorDriveTrain drive = DriveTrainFor(config);
+  const double max_force = ElevatorEnv::kMaxTorque * config.gear_ratio / drive.sheave_radius;
+  const double max_unbalance =
+      (drive.car_mass + config.capacity * config.passenger_mass - drive.counterweight_mass) *
+      drive.gravity;
+  if (max_unbalance >= max_force) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(id, ": 50 N m cannot hold the full car: kwargs 'capacity' (", config.capacity,
+                     ") x 'passenger_mass' (", config.passenger_mass, " kg) leave ", max_unbalance,
+                     " N unbalanced, but 'gear_ratio' ", config.gear_ratio, " gives only ",
+                     max_force, " N at the car; lower the load or raise the gear ratio"));
+  }
+  config.position_weight = kwargs.GetDouble("position_weight");
+  config.acceleration_penalty = kwargs.GetDouble("acceleration_penalty");
+  config.acceleration_limit = kwargs.GetDouble("acceleration_limit");
+  config.pid = {kwargs.GetDouble("pid_kp"), kwargs.GetDouble("pid_ki"), kwargs.GetDouble("pid_kd")};
+  if (discrete) {
+    const double step = kwargs.GetDouble("torque_step");
+    const double intervals = ElevatorEnv::kMaxTorque / step;
+    const double whole = std::round(intervals);
+    if (std::abs(intervals - whole) > 1e-9 * whole) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          id,
+          ": kwarg 'torque_step' must divide 50 (50 / torque_step a whole number, e.g. 10, "
+          "5, 2.5), got ",
+          step));
+    }
+    const int k = static_cast<int>(whole);
+    for (int i = -k; i <= k; ++i) config.torque_levels.push_back(ElevatorEnv::kMaxTorque * i / k);
+  }
+  std::unique_ptr<Env> env = std::make_unique<ElevatorEnv>(std::move(config), render_mode);
+  return env;
+}
+
+}  // namespace
+
+EnvSpec ElevatorSpec() { return Spec(/*discrete=*/false); }
+EnvSpec ElevatorDiscreteSpec() { return Spec(/*discrete=*/true); }
+
+absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs,
+                                                  const std::string& render_mode) {
+  return Make(kwargs, render_mode, /*discrete=*/false);
+}
+
+absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs,
+                                                          const std::string& render_mode) {
+  return Make(kwargs, render_mode, /*discrete=*/true);
+}
+
+}  // namespace gymrpc::envs

@@ -1,0 +1,196 @@
+// Elevator-v0 and ElevatorDiscrete-v0: the electromechanical elevator of the thesis' second case
+// study (section 3.2), with the drive train in Bullet.
+//
+// ## Description
+// An electric motor turns a shaft, a gearbox and a traction sheave; the rope over the sheave
+// carries the car on one side and a counterweight on the other (envs/physics/elevator_model.h
+// has the Bullet model). The motor torque is the control. The car must follow a position
+// setpoint through the floor sequence 0 -> 4 -> 0 -> 1 -> 3 (3 m floors) over 70 s while its
+// load changes at every stop, as passengers leave and board, so the torque that holds it still
+// changes too. Setpoint timing and passenger draws are in envs/physics/floor_schedule.h:
+// dwell_time at each floor (the load changes halfway through), moves on a trapezoidal speed
+// profile (setpoint_speed, setpoint_acceleration), or steps that jump at the start of each
+// move. With the defaults the moves 0->4, 4->0, 0->1, 1->3 take 14, 14, 5 and 8 s; the setpoint
+// reaches floor 3 at 61 s and holds it; the loads change at 21.5, 40.5, 50.5 and 63.5 s.
+//
+// Drive train (defaults), chosen so that 50 N m lifts a full car at about 1 m/s^2:
+//   motor inertia J_m = 0.01 kg m^2, gear ratio N = 20, sheave radius r = 0.2 m and inertia
+//   J_s = 1 kg m^2 (a 50 kg disc), empty car 500 kg, capacity 8 passengers of 75 kg,
+//   counterweight = car + half the rated load = 800 kg, g = 9.81 m/s^2.
+//   Rope force per N m of motor torque: N / r = 100 N, so +-50 N m is +-5000 N at the car.
+//   Reflected inertia: J_m (N/r)^2 + J_s / r^2 = 100 + 25 = 125 kg, so the moving mass is
+//   M = 500 + load + 800 + 125 = 1425 kg (empty) to 2025 kg (600 kg aboard).
+//   Unbalanced weight (500 + load - 800) g: -2943 N empty, 0 with 4 passengers, +2943 N full,
+//   so holding the car takes -29.43 to +29.43 N m.
+//   x'' = (100 T - (load - 300) g) / M: full car, +50 N m -> +1.016 m/s^2 (the design point)
+//   and -50 N m -> -3.923; empty car, -50 N m -> -1.444 and +50 N m -> +5.574; half full
+//   (balanced) +-2.899. Bullet reproduces these to 1e-4 (tests/unit/elevator_test.cc).
+//
+// ## Action space
+// Elevator-v0: Box(-50, 50, (1,), float32), the motor torque in N m (positive lifts the car).
+// ElevatorDiscrete-v0: Discrete(2 * 50 / torque_step + 1), action i is the torque
+// -50 + i * torque_step: 11 levels [-50, -40, ..., 50] for the default 10 N m, 21 for 5 N m, as
+// the thesis' DQN used.
+// In mode "pid" the action is ignored (any valid action will do); in mode "residual" it is
+// added to the PID torque and the sum clipped to [-50, 50].
+//
+// ## Observation space
+// Box(float32, (8,)), the seven inputs of the thesis' interface block and the next setpoint:
+//   0 setpoint (m), in [lowest, highest] floor height
+//   1 car position: height of the car floor (m), in [lower_buffer - 0.5, upper_buffer + 0.5]
+//     (the buffers are 1 m beyond the lowest and highest floors; the 0.5 m is headroom for the
+//     buffer constraint's compliance, which in practice is under a millimetre)
+//   2 car velocity (m/s, up positive), unbounded
+//   3 car acceleration (m/s^2): (v - v_previous) / 0.1 over the last control period, which is
+//     the instantaneous acceleration while torque and load are constant in the period;
+//     unbounded (0 after reset)
+//   4 minimum torque, always -50 (N m)    5 maximum torque, always 50 (N m)
+//   6 gear ratio, always gear_ratio
+//   7 the setpoint at the next control step (t + 0.1 s), in the setpoint's bounds; with the
+//     current one it gives the setpoint's rate
+//
+// ## Rewards
+// -position_weight * |position - setpoint| after the step (the thesis: -10 |x - x_sp|), minus
+// acceleration_penalty when |acceleration| > acceleration_limit (the thesis added -10 above
+// 1 m/s^2 in 3.2.3; its code shows -5). The penalty is off by default (0).
+//
+// ## Starting state
+// The car at rest at floors[0]; passengers aboard uniform on {0..capacity} (or the reset option
+// "passengers", an integer in [0, capacity]); the passengers at every later stop are drawn at
+// reset too, so the loads depend on the seed only. No other reset option is accepted.
+//
+// ## Episode end
+// Never terminated; truncated after 700 steps of 0.1 s = 70 s (the registry's TimeLimit, the
+// thesis' T = 70 s). Reward threshold: none.
+//
+// ## Information
+// reset() and step() return {"pid_torque": what the reference PID commands this step (0 on
+// reset), "torque": the torque applied (0 on reset), "load": kg aboard, "passengers",
+// "floor_index": index in floors of the floor being dwelt at or moved to, "target_floor":
+// floors[floor_index], "time": s since reset}.
+//
+// ## Arguments
+// - mode (string, "agent"): "agent" (the action is the torque), "pid" (the reference PID on the
+//   position, limited to +-50 N m, drives; the action is ignored) or "residual" (PID + action).
+//   The PID: T = kp e + ki integral(e) + kd e', with e = setpoint - position and e' = the
+//   setpoint's rate minus the velocity (so a step setpoint gives no derivative kick), and no
+//   integration while saturated. It runs in every mode, so info["pid_torque"] is the baseline's
+//   command in the agent's state.
+// - floors (list of double, [0, 4, 0, 1, 3], each in [-100, 100], 1 to 100 entries)
+// - floor_height (double, 3, in [1, 10]): metres between floors
+// - dwell_time (double, 5, in [0, 60]): seconds at each floor before leaving
+// - setpoint_profile (string, "trapezoid"): "trapezoid" or "step"
+// - setpoint_speed (double, 1, in [0.1, 5]) m/s and setpoint_acceleration (double, 0.5, in
+//   [0.05, 5]) m/s^2: the trapezoid's cruise speed and ramps (they also time the step profile)
+// - passenger_mass (double, 75, in [0, 200]) kg and capacity (int, 8, in [0, 20]) passengers;
+//   the counterweight balances the car half full
+// - gear_ratio (double, 20, in [1, 100]); 50 N m must hold the full car: 50 gear_ratio / 0.2 >
+//   capacity passenger_mass g / 2, else InvalidArgument
+// - position_weight (double, 10, in [0, 1000]); acceleration_penalty (double, 0, in [0, 1000]);
+//   acceleration_limit (double, 1, in [0, 100]) m/s^2
+// - pid_kp (double, 800), pid_ki (double, 1200), pid_kd (double, 120), each in [0, 10000]:
+//   N m per m, per m s and per m/s. kd is kept below M / (100 dt) (142 for the empty car),
+//   above which the sampled derivative term alternates sign every step.
+// - ElevatorDiscrete-v0 only: torque_step (double, 10, in [0.5, 50]); 50 / torque_step must be a
+//   whole number, else InvalidArgument naming torque_step
+// With the defaults the PID mode returns -18.12 on average over seeds 0-9 (from -26.2 to -14.8;
+// it stays within 0.085 m of each floor through every dwell, load changes included): the
+// baseline agents are compared against.
+// Render mode "rgb_array": a 600x400 frame of the shaft (grey) with a line per floor and one
+// tick per floor above the lowest, the car (blue, its floor at its position), the counterweight
+// (dark grey), the rope over the sheave (its spoke turns with it), the motor, and the setpoint
+// (a red marker on the shaft wall); layout in envs/physics/elevator_render.h.
+//
+// ## Version history
+// - v0: initial version.
+#ifndef GYMRPC_ENVS_PHYSICS_ELEVATOR_H_
+#define GYMRPC_ENVS_PHYSICS_ELEVATOR_H_
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "envs/env.h"
+#include "envs/kwargs.h"
+#include "envs/physics/elevator_model.h"
+#include "envs/physics/floor_schedule.h"
+#include "envs/physics/pid_controller.h"
+#include "envs/registry.h"
+
+namespace gymrpc::envs {
+
+EnvSpec ElevatorSpec();
+EnvSpec ElevatorDiscreteSpec();
+absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs,
+                                                  const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs,
+                                                          const std::string& render_mode);
+
+enum class ElevatorMode { kAgent, kPid, kResidual };
+
+// Everything MakeElevator reads from the kwargs.
+struct ElevatorConfig {
+  ElevatorMode mode = ElevatorMode::kAgent;
+  std::vector<double> floors = {0, 4, 0, 1, 3};
+  double floor_height = 3.0;
+  double dwell_time = 5.0;
+  SetpointProfile profile = SetpointProfile::kTrapezoid;
+  double setpoint_speed = 1.0;
+  double setpoint_acceleration = 0.5;
+  double passenger_mass = 75.0;
+  int capacity = 8;
+  double gear_ratio = 20.0;
+  double position_weight = 10.0;
+  double acceleration_penalty = 0.0;
+  double acceleration_limit = 1.0;
+  PidController::Gains pid = {800.0, 1200.0, 120.0};
+  // Discrete torque levels; empty for the continuous Box action.
+  std::vector<double> torque_levels;
+};
+
+class ElevatorEnv final : public EnvBase {
+ public:
+  static constexpr double kControlPeriod = 0.1;  // s, the thesis' communication_time.
+  static constexpr double kMaxTorque = 50.0;     // N m.
+
+  ElevatorEnv(ElevatorConfig config, std::string render_mode);
+
+  const Space& observation_space() const override { return observation_space_; }
+  const Space& action_space() const override { return action_space_; }
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
+  absl::StatusOr<StepResult> Step(const Tensor& action) override;
+  absl::StatusOr<RenderFrame> Render() override;
+
+  // The drive train the kwargs give (buffers 1 m beyond the extreme floors).
+  const ElevatorDriveTrain& drive() const { return drive_; }
+  const FloorSchedule& schedule() const { return schedule_; }
+  // This episode's passengers (after a Reset).
+  const PassengerSchedule& passengers() const { return *passengers_; }
+  // The Bullet model (after a Reset), for tests.
+  const ElevatorModel& model() const { return *model_; }
+
+ private:
+  std::string id() const;
+  double LoadAt(double time) const;  // kg aboard at `time` (s since reset).
+  Tensor Observation() const;
+  Struct Info(double pid_torque, double torque) const;
+
+  ElevatorConfig config_;
+  ElevatorDriveTrain drive_;
+  FloorSchedule schedule_;
+  Space observation_space_;
+  Space action_space_;
+  PidController pid_;
+  std::unique_ptr<ElevatorModel> model_;
+  std::optional<PassengerSchedule> passengers_;
+  int64_t steps_ = 0;  // Control steps since reset; the time is steps_ * kControlPeriod.
+  double acceleration_ = 0.0;
+  double last_torque_ = 0.0;
+};
+
+}  // namespace gymrpc::envs
+
+#endif  // GYMRPC_ENVS_PHYSICS_ELEVATOR_H_
