@@ -3,3 +3,37 @@ add_library(gymrpc_client png.cc remote_env.cc)
 target_link_libraries(gymrpc_client PUBLIC gymrpc_common gymrpc_wire gymrpc_proto gRPC::grpc++
                                     PRIVATE PkgConfig::STB)
 gymrpc_set_warnings(gymrpc_client)
+
+# Neural networks on Eigen: MLP, losses, Adam.
+add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc)
+target_link_libraries(gymrpc_nn PUBLIC gymrpc_common Eigen3::Eigen)
+gymrpc_set_warnings(gymrpc_nn)
+
+# The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
+add_library(gymrpc_agents
+  agents/action_noise.cc
+  agents/ddpg.cc
+  agents/discretizer.cc
+  agents/dqn.cc
+  agents/exploration.cc
+  agents/hyperparameters.cc
+  agents/make_agent.cc
+  agents/planning.cc
+  agents/q_learning.cc
+  agents/q_table.cc
+  agents/replay_buffer.cc
+  agents/sarsa.cc
+  agents/schedule.cc
+)
+target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
+gymrpc_set_warnings(gymrpc_agents)
+
+# The training loop and gymrpc-train.
+add_library(gymrpc_train train/csv_writer.cc train/kwargs_flag.cc train/loop.cc
+                         train/progress_line.cc)
+target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client absl::str_format)
+gymrpc_set_warnings(gymrpc_train)
+
+add_executable(gymrpc-train train/train_main.cc)
+target_link_libraries(gymrpc-train PRIVATE gymrpc_train)
+gymrpc_set_warnings(gymrpc-train)

@@ -37,3 +37,10 @@ add_library(grpc_service_protos ${grpc_service_sources})
 target_link_libraries(grpc_service_protos PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(grpc_service_protos PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(server_lifecycle_test PRIVATE grpc_service_protos)
+
+# The agents' learning targets, over the wire (ctest -L learning).
+add_executable(learning_test learning_test.cc)
+target_link_libraries(learning_test PRIVATE gymrpc_train gymrpc_server_process GTest::gmock
+                                            GTest::gtest GTest::gtest_main)
+gymrpc_set_warnings(learning_test)
+gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learning TIMEOUT 600)

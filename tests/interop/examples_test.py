@@ -40,6 +40,7 @@ class ExamplesTest(unittest.TestCase):
         cls.python_agent = [sys.executable, path_from_env("GYMRPC_PY_EXAMPLE")]
         cls.renderer = [path_from_env("GYMRPC_RENDER_EXAMPLE")]
         cls.pid_baseline = [path_from_env("GYMRPC_PID_EXAMPLE")]
+        cls.train = [path_from_env("GYMRPC_TRAIN")]
         # Last, so that nothing can fail after the server starts and leave it
         # running (tearDownClass is skipped when setUpClass fails).
         cls.server = ServerProcess(path_from_env("GYMRPC_SERVER"))
@@ -143,6 +144,43 @@ class ExamplesTest(unittest.TestCase):
             self.assertEqual(int(steps), 1500)
             self.assertGreater(float(episode_return), 750)
         self.assertIn("PendulumCart-v0 mode=pid: mean return", result.stdout)
+
+    def test_gymrpc_train_learns_the_4x4_grid_and_writes_its_logs(self):
+        with tempfile.TemporaryDirectory() as out:
+            result = self.run_agent(
+                self.train, f"--server={self.server.target}",
+                "--env=GridWorld-v0", "--env_kwargs=preset=4x4",
+                "--agent=q_learning", "--episodes=300", "--seed=3",
+                "--eval_every=50", "--eval_episodes=5", f"--out={out}",
+                "--learning_rate=0.5", "--discount=0.9")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            # The shortest walk to the goal: 6 moves, -1 each but +10 on the last.
+            self.assertRegex(result.stdout,
+                             r"^eval mean_return=5 std=0 episodes=5$")
+            episodes = (pathlib.Path(out) / "episodes.csv").read_text()
+            self.assertEqual(len(episodes.splitlines()), 301)
+            self.assertTrue(episodes.startswith(
+                "episode,total_steps,length,return,terminated,wall_seconds,"))
+            evaluations = (pathlib.Path(out) / "eval.csv").read_text()
+            self.assertEqual(len(evaluations.splitlines()), 7)
+            for policy in ("policy", "best_policy"):
+                self.assertTrue((pathlib.Path(out) / policy).is_file())
+            # The saved policy evaluates on its own.
+            loaded = self.run_agent(
+                self.train, f"--server={self.server.target}",
+                "--env=GridWorld-v0", "--env_kwargs=preset=4x4",
+                "--agent=q_learning", f"--load={out}/best_policy",
+                "--eval_episodes=3")
+            self.assertEqual(loaded.returncode, 0, loaded.stderr)
+            self.assertIn("eval mean_return=5 std=0 episodes=3", loaded.stdout)
+
+    def test_gymrpc_train_refuses_an_unknown_hyperparameter(self):
+        result = self.run_agent(
+            self.train, f"--server={self.server.target}", "--env=Taxi-v3",
+            "--agent=q_learning", "--episodes=1", "--learnig_rate=0.5")
+        self.assertEqual(result.returncode, 1, result.stdout)
+        self.assertIn("unknown hyperparameter --learnig_rate", result.stderr)
+        self.assertIn("learning_rate", result.stderr)
 
 
 if __name__ == "__main__":

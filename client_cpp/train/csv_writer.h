@@ -1,0 +1,37 @@
+// CsvWriter: one CSV file with a fixed header, flushed after every row, so a run's log can be
+// read (and plotted) while it trains and survives a crash.
+#ifndef GYMRPC_CLIENT_CPP_TRAIN_CSV_WRITER_H_
+#define GYMRPC_CLIENT_CPP_TRAIN_CSV_WRITER_H_
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+
+namespace gymrpc::train {
+
+class CsvWriter {
+ public:
+  // Creates (or truncates) `path` and writes the header row.
+  static absl::StatusOr<std::unique_ptr<CsvWriter>> Open(const std::string& path,
+                                                         std::vector<std::string> columns);
+
+  // Writes one row; `values` must have one entry per column.
+  absl::Status Write(const std::vector<std::string>& values);
+
+  const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  CsvWriter(std::string path, std::vector<std::string> columns)
+      : path_(std::move(path)), columns_(std::move(columns)) {}
+
+  std::string path_;
+  std::vector<std::string> columns_;
+  std::ofstream out_;
+};
+
+}  // namespace gymrpc::train
+
+#endif  // GYMRPC_CLIENT_CPP_TRAIN_CSV_WRITER_H_

@@ -1,0 +1,73 @@
+// The training loop: drives any agent against any environment (client_cpp/env.h) for a budget
+// of steps or episodes, logs every episode, evaluates the greedy policy on separately seeded
+// episodes as it goes, keeps the best policy it saw (as Stable-Baselines3's EvalCallback and
+// the thesis's "best policy found during the process" do) and evaluates that one at the end.
+#ifndef GYMRPC_CLIENT_CPP_TRAIN_LOOP_H_
+#define GYMRPC_CLIENT_CPP_TRAIN_LOOP_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "client_cpp/agents/agent.h"
+#include "client_cpp/env.h"
+
+namespace gymrpc::train {
+
+struct LoopOptions {
+  // The budget: training stops at whichever is reached first; 0 means no limit (at least one
+  // must be set).
+  int64_t max_steps = 0;
+  int64_t max_episodes = 0;
+  // The training environment is reset with `seed` once, then without a seed, so the whole run
+  // is one reproducible stream (as Gymnasium's reset(seed) semantics intend).
+  uint64_t seed = 0;
+  // Evaluate the greedy policy every this many steps or episodes (0: only at the end).
+  int64_t eval_every_steps = 0;
+  int64_t eval_every_episodes = 0;
+  // Episodes per evaluation; episode k of every evaluation is reset with eval_seed + k, so
+  // evaluations are comparable with each other.
+  int eval_episodes = 10;
+  uint64_t eval_seed = 1'000'000;
+  // The final evaluation of the kept policy uses fresh seeds final_eval_seed + k.
+  uint64_t final_eval_seed = 2'000'000;
+  // Where episodes.csv, eval.csv, policy (the last) and best_policy go; must exist. Empty: no
+  // logs, and the best policy is kept in a temporary directory removed at the end.
+  std::string out_dir;
+  // A one-line live progress display on stderr.
+  bool show_progress = false;
+};
+
+struct Evaluation {
+  std::vector<double> returns;
+  std::vector<int64_t> lengths;
+  double mean_return = 0.0;
+  double std_return = 0.0;
+  double mean_length = 0.0;
+};
+
+struct TrainingResult {
+  int64_t steps = 0;
+  int64_t episodes = 0;
+  std::vector<double> episode_returns;
+  // The best periodic evaluation's mean return (when there was one) and its step.
+  double best_eval_mean_return = 0.0;
+  int64_t best_eval_step = -1;
+  // The kept policy on fresh seeds.
+  Evaluation final_evaluation;
+};
+
+// Plays `episodes` greedy episodes, episode k reset with first_seed + k.
+absl::StatusOr<Evaluation> Evaluate(client::Env& env, agents::Agent& agent, int episodes,
+                                    uint64_t first_seed);
+
+// Trains `agent` on `env`; evaluations run on `eval_env` (a second environment of the same
+// kind, so that evaluating never disturbs the training episode in progress).
+absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, agents::Agent& agent,
+                                     const LoopOptions& options);
+
+}  // namespace gymrpc::train
+
+#endif  // GYMRPC_CLIENT_CPP_TRAIN_LOOP_H_

@@ -1,0 +1,188 @@
+// gymrpc-train: trains an agent against an environment on a gymrpc-server.
+//
+//   gymrpc-train --env=Taxi-v3 --agent=q_learning --episodes=5000 --learning_rate=0.5
+//                --discount=0.95 --out=runs/taxi
+//
+// Flags of the tool are below; every other --name=value is a hyperparameter of the agent, by
+// the name of its config field (an unknown one is an error that lists the agent's names).
+// Writes DIR/episodes.csv, DIR/eval.csv, DIR/policy and DIR/best_policy, and ends with the
+// line "eval mean_return=<x> std=<y> episodes=<n>" for the kept policy. With --load=FILE it
+// only evaluates a saved policy.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
+#include "client_cpp/agents/make_agent.h"
+#include "client_cpp/remote_env.h"
+#include "client_cpp/train/kwargs_flag.h"
+#include "client_cpp/train/loop.h"
+#include "common/status_macros.h"
+
+namespace gymrpc::train {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: gymrpc-train --env=ID --agent=NAME (--steps=N | --episodes=N) [flags] "
+    "[--<hyperparameter>=VALUE ...]\n"
+    "  --server=HOST:PORT      the gymrpc-server (127.0.0.1:50051)\n"
+    "  --env_kwargs=K=V,...    the environment's kwargs, e.g. mode=residual,slip=[0.8,0.1,0.1,0]\n"
+    "  --max_episode_steps=N   overrides the environment's time limit\n"
+    "  --seed=N                seeds the agent and the training episodes (0)\n"
+    "  --eval_every=N          evaluate every N steps (with --steps) or episodes (0: at the end)\n"
+    "  --eval_episodes=N       episodes per evaluation (10)\n"
+    "  --out=DIR               where the CSV logs and policies go (created)\n"
+    "  --load=FILE             evaluate this saved policy instead of training\n"
+    "  --progress=auto|on|off  the live progress line (auto: when stderr is a terminal)\n";
+
+// The tool's own flags; the rest are the agent's.
+const std::set<std::string>& ToolFlags() {
+  static const auto* flags = new std::set<std::string>{
+      "server", "env",   "env_kwargs", "max_episode_steps", "agent",
+      "seed",   "steps", "episodes",   "eval_every",        "eval_episodes",
+      "out",    "load",  "progress"};
+  return *flags;
+}
+
+struct Flags {
+  std::map<std::string, std::string> tool;
+  std::map<std::string, std::string> agent;
+};
+
+absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
+  Flags flags;
+  for (int i = 1; i < argc; ++i) {
+    absl::string_view arg = argv[i];
+    if (!absl::ConsumePrefix(&arg, "--") || arg.find('=') == absl::string_view::npos) {
+      return absl::InvalidArgumentError(absl::StrCat("'", argv[i], "' is not --name=value"));
+    }
+    const size_t equals = arg.find('=');
+    const std::string name(arg.substr(0, equals));
+    const std::string value(arg.substr(equals + 1));
+    (ToolFlags().contains(name) ? flags.tool : flags.agent)[name] = value;
+  }
+  return flags;
+}
+
+std::string Get(const Flags& flags, const std::string& name, const std::string& fallback = "") {
+  auto it = flags.tool.find(name);
+  return it == flags.tool.end() ? fallback : it->second;
+}
+
+absl::StatusOr<int64_t> GetInt(const Flags& flags, const std::string& name, int64_t fallback) {
+  const std::string text = Get(flags, name);
+  if (text.empty()) return fallback;
+  int64_t value = 0;
+  if (!absl::SimpleAtoi(text, &value) || value < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--", name, "=", text, ": expected a whole number >= 0"));
+  }
+  return value;
+}
+
+std::string EvalLine(const Evaluation& evaluation) {
+  return absl::StrFormat("eval mean_return=%.6g std=%.6g episodes=%d", evaluation.mean_return,
+                         evaluation.std_return, evaluation.returns.size());
+}
+
+absl::Status Run(int argc, char** argv) {
+  ASSIGN_OR_RETURN(Flags flags, ParseFlags(argc, argv));
+  const std::string env_id = Get(flags, "env");
+  const std::string agent_name = Get(flags, "agent");
+  if (env_id.empty() || agent_name.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("--env and --agent are required (agents: ",
+                                                   absl::StrJoin(agents::AgentNames(), ", "), ")"));
+  }
+  ASSIGN_OR_RETURN(Struct kwargs, ParseKwargsFlag(Get(flags, "env_kwargs")));
+  ASSIGN_OR_RETURN(int64_t seed, GetInt(flags, "seed", 0));
+  ASSIGN_OR_RETURN(int64_t steps, GetInt(flags, "steps", 0));
+  ASSIGN_OR_RETURN(int64_t episodes, GetInt(flags, "episodes", 0));
+  ASSIGN_OR_RETURN(int64_t eval_every, GetInt(flags, "eval_every", 0));
+  ASSIGN_OR_RETURN(int64_t eval_episodes, GetInt(flags, "eval_episodes", 10));
+  ASSIGN_OR_RETURN(int64_t max_episode_steps, GetInt(flags, "max_episode_steps", 0));
+  const std::string load = Get(flags, "load");
+  if (load.empty() && steps == 0 && episodes == 0) {
+    return absl::InvalidArgumentError("give a budget: --steps=N or --episodes=N");
+  }
+  const std::string progress = Get(flags, "progress", "auto");
+  if (progress != "auto" && progress != "on" && progress != "off") {
+    return absl::InvalidArgumentError("--progress must be auto, on or off");
+  }
+
+  client::MakeOptions make_options;
+  if (max_episode_steps > 0) make_options.max_episode_steps = static_cast<int>(max_episode_steps);
+  auto channel = grpc::CreateChannel(Get(flags, "server", "127.0.0.1:50051"),
+                                     grpc::InsecureChannelCredentials());
+  ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> env,
+                   client::RemoteEnv::Make(channel, env_id, kwargs, make_options));
+  ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> eval_env,
+                   client::RemoteEnv::Make(channel, env_id, kwargs, make_options));
+
+  agents::Hyperparameters hyperparameters(flags.agent);
+  ASSIGN_OR_RETURN(std::unique_ptr<agents::Agent> agent,
+                   agents::MakeAgent(agent_name, env->observation_space(), env->action_space(),
+                                     hyperparameters, static_cast<uint64_t>(seed)));
+  std::cerr << "gymrpc-train: " << agent_name << " on " << env_id << " ("
+            << env->observation_space().ToString() << " -> " << env->action_space().ToString()
+            << "), hyperparameters: ";
+  for (const auto& [name, value] : hyperparameters.used()) std::cerr << name << "=" << value << " ";
+  std::cerr << "\n";
+
+  LoopOptions options;
+  options.eval_episodes = static_cast<int>(eval_episodes);
+  if (!load.empty()) {
+    RETURN_IF_ERROR(agent->Load(load));
+    ASSIGN_OR_RETURN(Evaluation evaluation,
+                     Evaluate(*eval_env, *agent, options.eval_episodes, options.final_eval_seed));
+    std::cout << EvalLine(evaluation) << std::endl;
+    return absl::OkStatus();
+  }
+  options.max_steps = steps;
+  options.max_episodes = episodes;
+  options.seed = static_cast<uint64_t>(seed);
+  (steps > 0 ? options.eval_every_steps : options.eval_every_episodes) = eval_every;
+  options.out_dir = Get(flags, "out");
+  if (!options.out_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(options.out_dir, error);
+    if (error) {
+      return absl::UnavailableError(
+          absl::StrCat("cannot create --out=", options.out_dir, ": ", error.message()));
+    }
+  }
+  options.show_progress = progress == "on" || (progress == "auto" && isatty(STDERR_FILENO));
+  ASSIGN_OR_RETURN(TrainingResult result, Train(*env, *eval_env, *agent, options));
+  std::cerr << "gymrpc-train: " << result.episodes << " episodes, " << result.steps << " steps";
+  if (result.best_eval_step >= 0) {
+    std::cerr << "; best evaluation " << result.best_eval_mean_return << " at step "
+              << result.best_eval_step;
+  }
+  std::cerr << "\n";
+  std::cout << EvalLine(result.final_evaluation) << std::endl;
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace gymrpc::train
+
+int main(int argc, char** argv) {
+  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::cout << gymrpc::train::kUsage;
+    return 0;
+  }
+  if (absl::Status status = gymrpc::train::Run(argc, argv); !status.ok()) {
+    std::cerr << "gymrpc-train: " << status << "\n" << gymrpc::train::kUsage;
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,472 @@
+// DQN: TD targets by hand (terminated vs truncated, vanilla vs double), target-network update
+// timing (hard and soft), the epsilon schedule, the dueling combination and its gradient by
+// finite differences, save and load, and learning a chain and CartPole-v1 in-process.
+#include "client_cpp/agents/dqn.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "client_cpp/agents/hyperparameters.h"
+#include "client_cpp/env.h"
+#include "client_cpp/nn/loss.h"
+#include "client_cpp/nn/mlp.h"
+#include "common/gym_types.h"
+#include "common/space.h"
+#include "common/tensor.h"
+#include "envs/physics/register_physics.h"
+#include "envs/registry.h"
+
+namespace gymrpc::agents {
+namespace {
+
+using Values = std::map<std::string, std::string>;
+
+std::unique_ptr<DqnAgent> MakeDqn(const Space& observation_space, const Space& action_space,
+                                  const Values& values, uint64_t seed = 0) {
+  Hyperparameters h(values);
+  absl::StatusOr<std::unique_ptr<DqnAgent>> agent =
+      DqnAgent::Make(observation_space, action_space, h, seed);
+  if (!agent.ok()) {
+    std::fprintf(stderr, "Make failed: %s\n", agent.status().ToString().c_str());
+    std::abort();
+  }
+  return *std::move(agent);
+}
+
+// A linear Q function on 2 inputs with 2 actions: Q(s, a) = W.row(a) s + b(a).
+void SetLinear(nn::Mlp& net, const Eigen::Matrix2f& w, const Eigen::Vector2f& b) {
+  net.Weights(0) = w;
+  net.Biases(0) = b;
+}
+
+ReplayBuffer::Batch HandBatch() {
+  ReplayBuffer::Batch batch;
+  batch.observations = Eigen::MatrixXf::Zero(2, 3);
+  batch.actions = Eigen::MatrixXf::Zero(1, 3);
+  batch.rewards = Eigen::RowVectorXf(3);
+  batch.rewards << 1.0f, 2.0f, -1.0f;
+  batch.next_observations = Eigen::MatrixXf(2, 3);
+  batch.next_observations << 1.0f, 0.0f, 1.0f,  //
+      0.0f, 1.0f, 1.0f;
+  // Sample 0 terminated; sample 1 was truncated (stored as not terminated); sample 2 goes on.
+  batch.terminated = Eigen::RowVectorXf(3);
+  batch.terminated << 1.0f, 0.0f, 0.0f;
+  return batch;
+}
+
+TEST(DqnTest, TdTargetVanillaAndDouble) {
+  const Space obs = Space::Box(-10.0, 10.0, {2});
+  const Space act = Space::Discrete(2);
+  for (bool double_dqn : {false, true}) {
+    auto agent = MakeDqn(
+        obs, act,
+        {{"hidden", ""}, {"discount", "0.5"}, {"double_dqn", double_dqn ? "true" : "false"}});
+    // Target: Q_t(s') = [s'0 + 3 s'1, 2 s'0 + s'1]; online prefers the other action.
+    Eigen::Matrix2f wt;
+    wt << 1.0f, 3.0f, 2.0f, 1.0f;
+    SetLinear(agent->target_network(), wt, Eigen::Vector2f::Zero());
+    Eigen::Matrix2f wo;
+    wo << 0.0f, 0.0f, 1.0f, 1.0f;  // Q_o(s', 1) > Q_o(s', 0) = 0 whenever s' != 0
+    SetLinear(agent->q_network(), wo, Eigen::Vector2f::Zero());
+    Eigen::RowVectorXf y;
+    agent->ComputeTargets(HandBatch(), &y);
+    ASSERT_EQ(y.size(), 3);
+    EXPECT_FLOAT_EQ(y(0), 1.0f);  // terminated: no bootstrap
+    // s'1 = (0, 1): Q_t = (3, 1). Vanilla max 3; double takes online argmax 1 -> 1.
+    EXPECT_FLOAT_EQ(y(1), 2.0f + 0.5f * (double_dqn ? 1.0f : 3.0f)) << double_dqn;
+    // s'2 = (1, 1): Q_t = (4, 3). Vanilla 4; double 3.
+    EXPECT_FLOAT_EQ(y(2), -1.0f + 0.5f * (double_dqn ? 3.0f : 4.0f)) << double_dqn;
+  }
+}
+
+TEST(DqnTest, TruncatedStepsBootstrapTerminatedDoNot) {
+  const Space obs = Space::Box(-10.0, 10.0, {2});
+  auto agent = MakeDqn(obs, Space::Discrete(2), {{"hidden", ""}, {"learning_starts", "100"}});
+  const Tensor s = Tensor::Vector(std::vector<float>{0.0f, 0.0f});
+  agent->Observe({s, Tensor::Scalar(1), 1.0, s, /*terminated=*/true, false});
+  agent->Observe({s, Tensor::Scalar(0), 1.0, s, /*terminated=*/false, /*truncated=*/true});
+  ReplayBuffer::Batch batch;
+  Rng rng(3);
+  agent->replay_buffer().Sample(64, rng, &batch);
+  for (int j = 0; j < 64; ++j) {
+    // Action 1 was the terminated step, action 0 the truncated one.
+    EXPECT_EQ(batch.terminated(j), batch.actions(0, j) == 1.0f ? 1.0f : 0.0f);
+  }
+}
+
+TEST(DqnTest, HardTargetUpdateEveryInterval) {
+  const Space obs = Space::Box(-1.0, 1.0, {2});
+  auto agent = MakeDqn(obs, Space::Discrete(2),
+                       {{"hidden", "8"},
+                        {"learning_starts", "0"},
+                        {"batch_size", "4"},
+                        {"train_frequency", "1"},
+                        {"target_update_interval", "5"},
+                        {"learning_rate", "0.01"}});
+  const Tensor s = Tensor::Vector(std::vector<float>{0.5f, -0.5f});
+  auto same = [&] {
+    auto a = agent->q_network().Parameters();
+    auto b = agent->target_network().Parameters();
+    return std::equal(a.begin(), a.end(), b.begin());
+  };
+  EXPECT_TRUE(same());
+  for (int step = 1; step <= 10; ++step) {
+    agent->Observe({s, Tensor::Scalar(step % 2), 1.0, s, false, false});
+    EXPECT_EQ(same(), step % 5 == 0) << step;
+  }
+}
+
+TEST(DqnTest, SoftTargetUpdateWithTau) {
+  const Space obs = Space::Box(-1.0, 1.0, {2});
+  auto agent = MakeDqn(
+      obs, Space::Discrete(2),
+      {{"hidden", "4"}, {"gradient_steps", "0"}, {"tau", "0.25"}, {"target_update_interval", "2"}});
+  for (float& p : agent->target_network().Parameters()) p = 0.0f;
+  const Tensor s = Tensor::Vector(std::vector<float>{0.5f, -0.5f});
+  agent->Observe({s, Tensor::Scalar(0), 1.0, s, false, false});
+  for (float p : agent->target_network().Parameters()) EXPECT_EQ(p, 0.0f);
+  agent->Observe({s, Tensor::Scalar(0), 1.0, s, false, false});
+  auto q = agent->q_network().Parameters();
+  auto t = agent->target_network().Parameters();
+  for (size_t i = 0; i < q.size(); ++i) EXPECT_FLOAT_EQ(t[i], 0.25f * q[i]);
+  agent->Observe({s, Tensor::Scalar(0), 1.0, s, false, false});
+  agent->Observe({s, Tensor::Scalar(0), 1.0, s, false, false});
+  for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(t[i], (0.25f + 0.75f * 0.25f) * q[i], 1e-6);
+}
+
+TEST(DqnTest, EpsilonScheduleOverSteps) {
+  const Space obs = Space::Box(-1.0, 1.0, {2});
+  auto agent = MakeDqn(obs, Space::Discrete(2),
+                       {{"epsilon", "1.0"},
+                        {"epsilon_min", "0.1"},
+                        {"epsilon_decay_steps", "100"},
+                        {"learning_starts", "1000"}});
+  const Tensor s = Tensor::Vector(std::vector<float>{0.0f, 0.0f});
+  std::map<int, double> expected = {{0, 1.0}, {50, 0.55}, {100, 0.1}, {150, 0.1}};
+  for (int step = 0; step <= 150; ++step) {
+    if (expected.contains(step)) {
+      EXPECT_NEAR(agent->epsilon(), expected[step], 1e-12) << step;
+      EXPECT_NEAR(agent->Metrics().at("epsilon"), expected[step], 1e-12) << step;
+    }
+    agent->Observe({s, Tensor::Scalar(0), 0.0, s, false, false});
+  }
+  // Exponential, the tabular agents' names.
+  auto exp_agent = MakeDqn(
+      obs, Space::Discrete(2),
+      {{"epsilon_schedule", "exponential"}, {"epsilon_decay", "0.01"}, {"epsilon_min", "0.2"}});
+  for (int step = 0; step < 100; ++step) {
+    exp_agent->Observe({s, Tensor::Scalar(0), 0.0, s, false, false});
+  }
+  EXPECT_NEAR(exp_agent->epsilon(), std::exp(-1.0), 1e-9);
+}
+
+TEST(DqnTest, DuelingCombination) {
+  Eigen::MatrixXd va(4, 2);
+  va << 1.0, -2.0,  //
+      1.0, 0.0,     //
+      2.0, 3.0,     //
+      6.0, 0.0;
+  Eigen::MatrixXd q(3, 2);
+  DuelingCombine<double>(va, q);
+  // Column 0: mean A = 3, Q = 1 + A - 3. Column 1: mean A = 1, Q = -2 + A - 1.
+  EXPECT_DOUBLE_EQ(q(0, 0), -1.0);
+  EXPECT_DOUBLE_EQ(q(1, 0), 0.0);
+  EXPECT_DOUBLE_EQ(q(2, 0), 4.0);
+  EXPECT_DOUBLE_EQ(q(0, 1), -3.0);
+  EXPECT_DOUBLE_EQ(q(1, 1), 0.0);
+  EXPECT_DOUBLE_EQ(q(2, 1), -3.0);
+}
+
+// The DQN loss through a dueling network, L = mean_j huber(Q(s_j, a_j) - y_j), differentiated
+// by Backward(DuelingBackward(dL/dQ)) and by central differences on every parameter.
+TEST(DqnTest, DuelingGradientMatchesFiniteDifferences) {
+  using MlpD = nn::BasicMlp<double>;
+  nn::MlpConfig config;
+  config.input_size = 3;
+  config.hidden_sizes = {5};
+  config.output_size = 4;  // V + 3 advantages
+  config.hidden_activation = nn::Activation::kTanh;
+  MlpD net = *MlpD::Create(config, 11);
+  Rng rng(5);
+  const int batch = 6;
+  Eigen::MatrixXd x(3, batch);
+  for (int i = 0; i < x.size(); ++i) x(i) = rng.Uniform(-1.0, 1.0);
+  std::vector<int> actions(batch);
+  Eigen::RowVectorXd y(batch);
+  for (int j = 0; j < batch; ++j) {
+    actions[j] = static_cast<int>(rng.Integers(0, 3));
+    y(j) = rng.Uniform(-2.0, 2.0);
+  }
+  auto loss = [&](MlpD& n, Eigen::MatrixXd* grad_q) {
+    Eigen::MatrixXd q(3, batch);
+    DuelingCombine<double>(*n.Forward(x), q);
+    Eigen::RowVectorXd pred(batch), g(batch);
+    for (int j = 0; j < batch; ++j) pred(j) = q(actions[j], j);
+    const double l = *nn::HuberLoss(pred, y, g);
+    if (grad_q != nullptr) {
+      grad_q->setZero(3, batch);
+      for (int j = 0; j < batch; ++j) (*grad_q)(actions[j], j) = g(j);
+    }
+    return l;
+  };
+  Eigen::MatrixXd grad_q;
+  loss(net, &grad_q);
+  Eigen::MatrixXd grad_va(4, batch);
+  DuelingBackward<double>(grad_q, grad_va);
+  net.ZeroGrad();
+  ASSERT_TRUE(net.Backward(grad_va).ok());
+  const std::vector<double> analytic(net.Gradients().begin(), net.Gradients().end());
+  const double h = 1e-6;
+  double max_error = 0.0;
+  for (size_t i = 0; i < analytic.size(); ++i) {
+    const double saved = net.Parameters()[i];
+    net.Parameters()[i] = saved + h;
+    const double plus = loss(net, nullptr);
+    net.Parameters()[i] = saved - h;
+    const double minus = loss(net, nullptr);
+    net.Parameters()[i] = saved;
+    const double numeric = (plus - minus) / (2 * h);
+    max_error = std::max(max_error, std::abs(numeric - analytic[i]));
+  }
+  EXPECT_LT(max_error, 1e-7);
+  // The V row gets the sum of dL/dQ; the advantages sum to zero per sample.
+  for (int j = 0; j < batch; ++j) {
+    EXPECT_NEAR(grad_va(0, j), grad_q.col(j).sum(), 1e-15);
+    EXPECT_NEAR(grad_va.col(j).tail(3).sum(), 0.0, 1e-15);
+  }
+}
+
+TEST(DqnTest, DuelingAgentActsOnCombinedQ) {
+  const Space obs = Space::Box(-1.0, 1.0, {2});
+  auto agent = MakeDqn(obs, Space::Discrete(3, 4), {{"hidden", ""}, {"dueling", "true"}});
+  ASSERT_EQ(agent->q_network().output_size(), 4);
+  agent->q_network().Weights(0).setZero();
+  Eigen::Vector4f b;
+  b << 10.0f, 1.0f, 5.0f, 0.0f;
+  agent->q_network().Biases(0) = b;
+  const Eigen::MatrixXf& q = agent->QValues(Eigen::Vector2f::Zero());
+  EXPECT_FLOAT_EQ(q(0, 0), 10.0f + 1.0f - 2.0f);
+  EXPECT_FLOAT_EQ(q(1, 0), 10.0f + 5.0f - 2.0f);
+  const Tensor a = agent->Act(Tensor::Vector(std::vector<float>{0.0f, 0.0f}), false);
+  EXPECT_EQ(a.AsInt64(0), 5);  // index 1 + start 4
+}
+
+TEST(DqnTest, RejectsUnsupportedSpacesAndSettings) {
+  Hyperparameters h;
+  EXPECT_FALSE(DqnAgent::Make(Space::Box(-1.0, 1.0, {2}), Space::Box(-1.0, 1.0, {1}), h, 0).ok());
+  Hyperparameters bad(Values{{"los", "mse"}});
+  absl::StatusOr<std::unique_ptr<DqnAgent>> agent =
+      DqnAgent::Make(Space::Discrete(3), Space::Discrete(2), bad, 0);
+  ASSERT_FALSE(agent.ok());
+  EXPECT_TRUE(absl::StrContains(agent.status().message(), "--los")) << agent.status();
+}
+
+TEST(DqnTest, SaveAndLoad) {
+  const std::string dir = testing::TempDir();
+  const std::string path = dir + "/dqn_agent";
+  const Space obs = Space::Box(-1.0, 1.0, {2});
+  auto a = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}}, 1);
+  auto b = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}}, 2);
+  const Tensor s = Tensor::Vector(std::vector<float>{0.0f, 0.0f});
+  for (int i = 0; i < 7; ++i) a->Observe({s, Tensor::Scalar(0), 0.0, s, false, false});
+  ASSERT_TRUE(a->Save(path).ok());
+  ASSERT_TRUE(b->Load(path).ok());
+  EXPECT_EQ(b->steps(), 7);
+  const Eigen::Vector2f x(0.3f, -0.7f);
+  const Eigen::MatrixXf qa = a->QValues(x);
+  EXPECT_EQ(qa, b->QValues(x));
+  auto bp = b->target_network().Parameters();
+  auto ap = a->q_network().Parameters();
+  EXPECT_TRUE(std::equal(ap.begin(), ap.end(), bp.begin()));
+
+  // Other spaces, other shapes, other kinds, damaged files.
+  auto other_space = MakeDqn(Space::Box(-1.0, 1.0, {3}), Space::Discrete(2), {{"hidden", "8"}});
+  absl::Status status = other_space->Load(path);
+  EXPECT_TRUE(absl::StrContains(status.message(), "observation_space")) << status;
+  auto other_net = MakeDqn(obs, Space::Discrete(2), {{"hidden", "9"}});
+  EXPECT_FALSE(other_net->Load(path).ok());
+  auto dueling = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}, {"dueling", "true"}});
+  EXPECT_TRUE(absl::StrContains(dueling->Load(path).message(), "dueling"));
+  AgentFile ddpg_file;
+  ddpg_file.fields = {{"kind", "ddpg"}};
+  ASSERT_TRUE(ddpg_file.Save(dir + "/ddpg_agent").ok());
+  status = b->Load(dir + "/ddpg_agent");
+  EXPECT_TRUE(absl::StrContains(status.message(), "'ddpg'")) << status;
+  EXPECT_FALSE(b->Load(dir + "/missing").ok());
+  EXPECT_EQ(b->steps(), 7);
+}
+
+// A chain of n states, one-hot observed: action 1 moves right, 0 left. The last state pays 1
+// and terminates; truncated after max_steps.
+class ChainEnv final : public client::Env {
+ public:
+  ChainEnv(int64_t n, int max_steps)
+      : n_(n), max_steps_(max_steps), obs_(Space::Discrete(n)), act_(Space::Discrete(2)) {}
+  const Space& observation_space() const override { return obs_; }
+  const Space& action_space() const override { return act_; }
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
+    state_ = 0;
+    steps_ = 0;
+    return ResetResult{Tensor::Scalar(state_), {}};
+  }
+  absl::StatusOr<StepResult> Step(const Tensor& action) override {
+    state_ = action.AsInt64(0) == 1 ? state_ + 1 : std::max<int64_t>(state_ - 1, 0);
+    ++steps_;
+    const bool goal = state_ == n_ - 1;
+    return StepResult{Tensor::Scalar(state_), goal ? 1.0 : 0.0, goal, steps_ >= max_steps_, {}};
+  }
+  absl::StatusOr<RenderFrame> Render() override { return absl::UnimplementedError("no render"); }
+  absl::Status Close() override { return absl::OkStatus(); }
+
+ private:
+  int64_t n_;
+  int max_steps_;
+  Space obs_;
+  Space act_;
+  int64_t state_ = 0;
+  int steps_ = 0;
+};
+
+class InProcessEnv final : public client::Env {
+ public:
+  explicit InProcessEnv(std::unique_ptr<envs::Env> env) : env_(std::move(env)) {}
+  const Space& observation_space() const override { return env_->observation_space(); }
+  const Space& action_space() const override { return env_->action_space(); }
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override {
+    return env_->Reset(seed, options);
+  }
+  absl::StatusOr<StepResult> Step(const Tensor& action) override { return env_->Step(action); }
+  absl::StatusOr<RenderFrame> Render() override { return env_->Render(); }
+  absl::Status Close() override { return absl::OkStatus(); }
+
+ private:
+  std::unique_ptr<envs::Env> env_;
+};
+
+std::unique_ptr<InProcessEnv> MakeEnv(const std::string& id) {
+  envs::Registry registry;
+  EXPECT_TRUE(envs::RegisterPhysicsEnvs(registry).ok());
+  absl::StatusOr<std::unique_ptr<envs::Env>> env = registry.Make(id);
+  if (!env.ok()) {
+    std::fprintf(stderr, "Make failed: %s\n", env.status().ToString().c_str());
+    std::abort();
+  }
+  return std::make_unique<InProcessEnv>(*std::move(env));
+}
+
+double GreedyMean(client::Env& env, Agent& agent, int episodes, uint64_t seed) {
+  double total = 0.0;
+  for (int k = 0; k < episodes; ++k) {
+    Tensor observation = env.Reset(seed + k, {})->observation;
+    while (true) {
+      absl::StatusOr<StepResult> step = env.Step(agent.Act(observation, false));
+      if (!step.ok()) return -1e9;
+      total += step->reward;
+      observation = step->observation;
+      if (step->terminated || step->truncated) break;
+    }
+  }
+  return total / episodes;
+}
+
+struct LearnResult {
+  int64_t steps_to_threshold = -1;  // first evaluation step reaching the threshold
+  double best_mean = -1e9;
+  double seconds = 0.0;
+};
+
+// Trains up to max_steps, evaluating greedily every eval_every steps; stops at the threshold.
+LearnResult Learn(client::Env& env, client::Env& eval_env, Agent& agent, int64_t max_steps,
+                  int64_t eval_every, int eval_episodes, double threshold) {
+  const auto start = std::chrono::steady_clock::now();
+  LearnResult result;
+  Tensor observation = env.Reset(0, {})->observation;
+  for (int64_t step = 1; step <= max_steps; ++step) {
+    const Tensor action = agent.Act(observation, true);
+    absl::StatusOr<StepResult> s = env.Step(action);
+    EXPECT_TRUE(s.ok()) << s.status();
+    if (!s.ok()) break;
+    agent.Observe({observation, action, s->reward, s->observation, s->terminated, s->truncated});
+    observation = s->observation;
+    if (s->terminated || s->truncated) {
+      agent.EndEpisode();
+      observation = env.Reset(std::nullopt, {})->observation;
+    }
+    if (step % eval_every == 0) {
+      const double mean = GreedyMean(eval_env, agent, eval_episodes, 1'000'000);
+      result.best_mean = std::max(result.best_mean, mean);
+      if (std::getenv("GYMRPC_VERBOSE") != nullptr) {
+        std::fprintf(stderr, "step %lld greedy mean %.1f\n", static_cast<long long>(step), mean);
+      }
+      if (mean >= threshold) {
+        result.steps_to_threshold = step;
+        break;
+      }
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+TEST(DqnTest, LearnsChain) {
+  ChainEnv env(8, 40), eval_env(8, 40);
+  auto agent = MakeDqn(env.observation_space(), env.action_space(),
+                       {{"hidden", "32"},
+                        {"learning_starts", "200"},
+                        {"train_frequency", "1"},
+                        {"target_update_interval", "50"},
+                        {"epsilon_decay_steps", "1000"},
+                        {"batch_size", "32"}},
+                       3);
+  // Untrained, the greedy policy does not reach the goal (so the check below can fail).
+  ASSERT_EQ(GreedyMean(eval_env, *agent, 1, 0), 0.0);
+  const LearnResult r = Learn(env, eval_env, *agent, 5000, 250, 1, 1.0);
+  EXPECT_GT(r.steps_to_threshold, 200) << "best " << r.best_mean;
+}
+
+// The SB3 zoo settings for CartPole-v1 (hyperparams/dqn.yml) but a 64-64 net instead of 256-256
+// (8x faster here; GYMRPC_DQN_HIDDEN=256,256 runs the zoo's).
+Values CartPoleValues() {
+  return {{"hidden", "64,64"},
+          {"learning_rate", "2.3e-3"},
+          {"batch_size", "64"},
+          {"buffer_size", "100000"},
+          {"learning_starts", "1000"},
+          {"discount", "0.99"},
+          {"target_update_interval", "10"},
+          {"train_frequency", "256"},
+          {"gradient_steps", "128"},
+          {"epsilon_decay_steps", "8000"},
+          {"epsilon_min", "0.04"}};
+}
+
+TEST(DqnTest, LearnsCartPole) {
+  auto env = MakeEnv("CartPole-v1");
+  auto eval_env = MakeEnv("CartPole-v1");
+  Values values = CartPoleValues();
+  if (const char* hidden = std::getenv("GYMRPC_DQN_HIDDEN")) values["hidden"] = hidden;
+  int64_t max_steps = 50000;
+  if (const char* steps = std::getenv("GYMRPC_DQN_STEPS")) max_steps = std::atoll(steps);
+  uint64_t seed = 0;
+  if (const char* s = std::getenv("GYMRPC_DQN_SEED")) seed = std::strtoull(s, nullptr, 10);
+  auto agent = MakeDqn(env->observation_space(), env->action_space(), values, seed);
+  const LearnResult r = Learn(*env, *eval_env, *agent, max_steps, 2500, 10, 475.0);
+  std::fprintf(stderr, "CartPole-v1 DQN: steps to greedy mean >= 475: %lld (best %.1f), %.1f s\n",
+               static_cast<long long>(r.steps_to_threshold), r.best_mean, r.seconds);
+  EXPECT_GT(r.steps_to_threshold, 0) << "best greedy mean " << r.best_mean;
+}
+
+}  // namespace
+}  // namespace gymrpc::agents

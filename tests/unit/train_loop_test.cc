@@ -1,0 +1,180 @@
+// The training loop against a local test double: budgets, logs, evaluation seeding, the kept
+// best policy, and what the agent is shown (terminated vs truncated).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "client_cpp/train/kwargs_flag.h"
+#include "client_cpp/train/loop.h"
+
+namespace gymrpc::train {
+namespace {
+
+// A corridor of `length` cells: action 1 moves right (+1 reward at the end, terminated),
+// action 0 stays (0 reward). Truncated after `limit` steps. The start cell is the seed modulo 2,
+// so evaluation seeds are visible in the returns.
+class Corridor : public client::Env {
+ public:
+  Corridor(int length, int limit) : length_(length), limit_(limit) {}
+  const Space& observation_space() const override { return observation_space_; }
+  const Space& action_space() const override { return action_space_; }
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct&) override {
+    seeds.push_back(seed);
+    position_ = seed ? static_cast<int64_t>(*seed % 2) : 0;
+    steps_ = 0;
+    return ResetResult{Tensor::Scalar(position_), {}};
+  }
+  absl::StatusOr<StepResult> Step(const Tensor& action) override {
+    ++steps_;
+    position_ += action.AsInt64(0);
+    const bool at_end = position_ >= length_ - 1;
+    return StepResult{Tensor::Scalar(position_), at_end ? 1.0 : 0.0, at_end, steps_ >= limit_, {}};
+  }
+  absl::StatusOr<RenderFrame> Render() override { return RenderFrame(std::string()); }
+  absl::Status Close() override { return absl::OkStatus(); }
+
+  std::vector<std::optional<uint64_t>> seeds;
+
+ private:
+  int length_;
+  int limit_;
+  int64_t position_ = 0;
+  int steps_ = 0;
+  Space observation_space_ = Space::Discrete(100);
+  Space action_space_ = Space::Discrete(2);
+};
+
+// Moves right while its "skill" lasts: good for the first `good_episodes` training episodes,
+// then it only stays. Save/Load keep the skill, so the loop's best-policy keeping shows.
+class FadingAgent : public agents::Agent {
+ public:
+  explicit FadingAgent(int good_episodes) : good_episodes_(good_episodes) {}
+  Tensor Act(const Tensor&, bool) override { return Tensor::Scalar(int64_t{skilled_ ? 1 : 0}); }
+  void Observe(const agents::Experience& experience) override { experiences.push_back(experience); }
+  void EndEpisode() override {
+    if (++episodes_ >= good_episodes_) skilled_ = false;
+  }
+  std::map<std::string, double> Metrics() const override { return {{"skill", skilled_ ? 1 : 0}}; }
+  absl::Status Save(const std::string& path) const override {
+    std::ofstream(path) << skilled_;
+    return absl::OkStatus();
+  }
+  absl::Status Load(const std::string& path) override {
+    std::ifstream(path) >> skilled_;
+    return absl::OkStatus();
+  }
+
+  std::vector<agents::Experience> experiences;
+
+ private:
+  int good_episodes_;
+  int episodes_ = 0;
+  bool skilled_ = true;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::stringstream contents;
+  contents << std::ifstream(path).rdbuf();
+  return contents.str();
+}
+
+TEST(TrainLoopTest, AnEpisodeBudgetRunsThatManyEpisodesSeededOnce) {
+  Corridor env(4, 10);
+  Corridor eval_env(4, 10);
+  FadingAgent agent(1000);
+  absl::StatusOr<TrainingResult> result =
+      Train(env, eval_env, agent, {.max_episodes = 5, .seed = 7, .eval_episodes = 3});
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->episodes, 5);
+  // Seed 7 starts at cell 1: two steps right reach the end.
+  EXPECT_EQ(result->episode_returns, std::vector<double>(5, 1.0));
+  ASSERT_EQ(env.seeds.size(), 5u);
+  EXPECT_EQ(env.seeds[0], std::optional<uint64_t>(7));
+  for (size_t i = 1; i < env.seeds.size(); ++i) EXPECT_FALSE(env.seeds[i].has_value());
+  // Only the final evaluation ran, on its own seeds.
+  EXPECT_EQ(eval_env.seeds,
+            (std::vector<std::optional<uint64_t>>{2'000'000, 2'000'001, 2'000'002}));
+  EXPECT_EQ(result->final_evaluation.mean_return, 1.0);
+}
+
+TEST(TrainLoopTest, AStepBudgetStopsMidEpisode) {
+  Corridor env(100, 1000);
+  Corridor eval_env(3, 5);
+  FadingAgent agent(1000);
+  absl::StatusOr<TrainingResult> result =
+      Train(env, eval_env, agent, {.max_steps = 25, .eval_episodes = 1});
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->steps, 25);
+  EXPECT_EQ(result->episodes, 1);
+  EXPECT_EQ(agent.experiences.size(), 25u);
+}
+
+TEST(TrainLoopTest, TheAgentSeesTruncationApartFromTermination) {
+  Corridor env(100, 3);
+  Corridor eval_env(3, 5);
+  FadingAgent agent(0);  // Never moves: every episode is cut by the limit.
+  ASSERT_TRUE(Train(env, eval_env, agent, {.max_episodes = 2, .eval_episodes = 1}).ok());
+  ASSERT_EQ(agent.experiences.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_FALSE(agent.experiences[i].terminated);
+    EXPECT_EQ(agent.experiences[i].truncated, i % 3 == 2) << i;
+  }
+}
+
+TEST(TrainLoopTest, TheBestEvaluatedPolicyIsKeptAndLogged) {
+  const std::string out = ::testing::TempDir() + "/train_loop_best";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  Corridor env(4, 10);
+  Corridor eval_env(4, 10);
+  FadingAgent agent(3);  // Skilled for three episodes, useless after.
+  absl::StatusOr<TrainingResult> result =
+      Train(env, eval_env, agent,
+            {.max_episodes = 8, .eval_every_episodes = 2, .eval_episodes = 2, .out_dir = out});
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->best_eval_mean_return, 1.0);
+  // The last policy is useless, but the kept one reaches the end.
+  EXPECT_EQ(result->final_evaluation.mean_return, 1.0);
+  const std::string episodes = ReadFile(out + "/episodes.csv");
+  EXPECT_THAT(episodes, ::testing::StartsWith(
+                            "episode,total_steps,length,return,terminated,wall_seconds,skill\n"));
+  EXPECT_EQ(std::count(episodes.begin(), episodes.end(), '\n'), 9);
+  const std::string eval = ReadFile(out + "/eval.csv");
+  EXPECT_EQ(std::count(eval.begin(), eval.end(), '\n'), 5);  // Header and 4 evaluations.
+  EXPECT_TRUE(std::filesystem::exists(out + "/policy"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/best_policy"));
+}
+
+TEST(TrainLoopTest, ABudgetIsRequired) {
+  Corridor env(4, 10);
+  FadingAgent agent(1);
+  EXPECT_EQ(Train(env, env, agent, {}).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(KwargsFlagTest, ValuesAreTypedAsMeant) {
+  absl::StatusOr<Struct> kwargs =
+      ParseKwargsFlag("preset=4x4,slip=[0.8, 0.1,0.1,0],continuous=true,steps=3,map=[S.,.G]");
+  ASSERT_TRUE(kwargs.ok()) << kwargs.status();
+  EXPECT_EQ(kwargs->at("preset"), Value("4x4"));
+  EXPECT_EQ(kwargs->at("slip"), Value(List{0.8, 0.1, 0.1, 0.0}));
+  EXPECT_EQ(kwargs->at("continuous"), Value(true));
+  EXPECT_EQ(kwargs->at("steps"), Value(3.0));
+  EXPECT_EQ(kwargs->at("map"), Value(List{"S.", ".G"}));
+  EXPECT_TRUE(ParseKwargsFlag("")->empty());
+}
+
+TEST(KwargsFlagTest, MalformedFlagsNameThePart) {
+  EXPECT_THAT(std::string(ParseKwargsFlag("preset").status().message()),
+              ::testing::HasSubstr("'preset' is not of the form key=value"));
+  EXPECT_THAT(std::string(ParseKwargsFlag("a=1,a=2").status().message()),
+              ::testing::HasSubstr("'a' is given twice"));
+  EXPECT_THAT(std::string(ParseKwargsFlag("slip=[0.8,0.2").status().message()),
+              ::testing::HasSubstr("unbalanced"));
+}
+
+}  // namespace
+}  // namespace gymrpc::train
