@@ -57,6 +57,8 @@ DiscretizerConfig ReadDiscretizerConfig(Hyperparameters& hyperparameters,
   if (observation_space.kind() == Space::Kind::kBox) {
     config.observation_bins =
         hyperparameters.IntList("observation_bins", config.observation_bins, /*min=*/1);
+    config.observation_low = hyperparameters.DoubleList("observation_low", {});
+    config.observation_high = hyperparameters.DoubleList("observation_high", {});
   }
   if (action_space.kind() == Space::Kind::kBox) {
     config.action_levels = hyperparameters.IntList("action_levels", config.action_levels,

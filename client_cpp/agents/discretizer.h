@@ -26,10 +26,9 @@
 //                        number for every dimension or one per dimension.
 //   --action_levels      comma list, default 5: levels per Box action dimension (>= 2); one
 //                        number for every dimension or one per dimension.
-//   observation_low / observation_high (comma lists of numbers, one for every dimension or one
-//   per dimension) are DiscretizerConfig fields, not yet flags: Hyperparameters has no reader
-//   for lists of numbers, so ReadDiscretizerConfig leaves them empty (the space's bounds) and
-//   --observation_low / --observation_high are refused as unknown.
+//   --observation_low / --observation_high   comma lists of numbers, default empty (the
+//                        space's bounds): the binned range of each Box observation dimension;
+//                        one number for every dimension or one per dimension.
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_DISCRETIZER_H_
 #define GYMRPC_CLIENT_CPP_AGENTS_DISCRETIZER_H_
 

@@ -92,6 +92,25 @@ std::vector<int64_t> Hyperparameters::IntList(const std::string& name,
   return value;
 }
 
+std::vector<double> Hyperparameters::DoubleList(const std::string& name,
+                                                std::vector<double> fallback) {
+  std::vector<double> value = fallback;
+  if (const std::string* text = Lookup(name)) {
+    value.clear();
+    for (absl::string_view part : absl::StrSplit(*text, ',', absl::SkipEmpty())) {
+      double number = 0;
+      if (!absl::SimpleAtod(part, &number) || !std::isfinite(number)) {
+        Fail(name, *text, "comma-separated finite numbers");
+        value = fallback;
+        break;
+      }
+      value.push_back(number);
+    }
+  }
+  used_[name] = absl::StrJoin(value, ",");
+  return value;
+}
+
 absl::Status Hyperparameters::Finish() const {
   if (!first_error_.ok()) return first_error_;
   for (const auto& [name, text] : values_) {

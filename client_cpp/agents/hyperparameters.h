@@ -42,6 +42,9 @@ class Hyperparameters {
   std::vector<int64_t> IntList(const std::string& name, std::vector<int64_t> fallback,
                                int64_t min = 1);
 
+  // Comma-separated finite numbers ("-1.5,2"); "" is the empty list.
+  std::vector<double> DoubleList(const std::string& name, std::vector<double> fallback);
+
   // OK when every value parsed and every given name was read; otherwise InvalidArgument naming
   // the first problem (and, for an unknown name, every name that was read).
   absl::Status Finish() const;

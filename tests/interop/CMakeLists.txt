@@ -31,6 +31,6 @@ add_test(NAME interop.examples
 set_tests_properties(
   interop.examples
   PROPERTIES ENVIRONMENT
-             "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>;GYMRPC_CPP_EXAMPLE=$<TARGET_FILE:random_agent>;GYMRPC_RENDER_EXAMPLE=$<TARGET_FILE:render_episode>;GYMRPC_PID_EXAMPLE=$<TARGET_FILE:pid_baseline>;GYMRPC_TRAIN=$<TARGET_FILE:gymrpc-train>;GYMRPC_PY_EXAMPLE=${PROJECT_SOURCE_DIR}/examples/random_agent.py"
+             "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>;GYMRPC_CPP_EXAMPLE=$<TARGET_FILE:random_agent>;GYMRPC_RENDER_EXAMPLE=$<TARGET_FILE:render_episode>;GYMRPC_PID_EXAMPLE=$<TARGET_FILE:pid_baseline>;GYMRPC_TRAIN=$<TARGET_FILE:gymrpc-train>;GYMRPC_Q_LEARNING_EXAMPLE=$<TARGET_FILE:q_learning_taxi>;GYMRPC_PY_EXAMPLE=${PROJECT_SOURCE_DIR}/examples/random_agent.py"
              FIXTURES_REQUIRED gymrpc_python_stubs
              TIMEOUT 120)

@@ -41,6 +41,7 @@ class ExamplesTest(unittest.TestCase):
         cls.renderer = [path_from_env("GYMRPC_RENDER_EXAMPLE")]
         cls.pid_baseline = [path_from_env("GYMRPC_PID_EXAMPLE")]
         cls.train = [path_from_env("GYMRPC_TRAIN")]
+        cls.q_learning_taxi = [path_from_env("GYMRPC_Q_LEARNING_EXAMPLE")]
         # Last, so that nothing can fail after the server starts and leave it
         # running (tearDownClass is skipped when setUpClass fails).
         cls.server = ServerProcess(path_from_env("GYMRPC_SERVER"))
@@ -181,6 +182,16 @@ class ExamplesTest(unittest.TestCase):
         self.assertEqual(result.returncode, 1, result.stdout)
         self.assertIn("unknown hyperparameter --learnig_rate", result.stderr)
         self.assertIn("learning_rate", result.stderr)
+
+    def test_q_learning_taxi_trains_and_reports_its_greedy_return(self):
+        result = self.run_agent(self.q_learning_taxi,
+                                f"--target={self.server.target}",
+                                "--episodes=300")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertRegex(
+            result.stdout,
+            r"^trained 300 episodes \(\d+ steps\); greedy mean return "
+            r"-?\d+(\.\d+)? over 100 fresh episodes$")
 
 
 if __name__ == "__main__":

@@ -230,5 +230,21 @@ TEST(DiscretizerTest, ReadsItsFlagsOnlyForBoxSpaces) {
   EXPECT_TRUE(absl::StrContains(one_level.Finish().message(), "--action_levels=1"));
 }
 
+TEST(DiscretizerTest, ObservationRangesComeFromFlags) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Space unbounded = Space::Box(-inf, inf, {2}, DType::kFloat64);
+  Hyperparameters ranges(
+      Values{{"observation_low", "-1,-2"}, {"observation_high", "1,2"}, {"observation_bins", "2"}});
+  const DiscretizerConfig config = ReadDiscretizerConfig(ranges, unbounded, Space::Discrete(2));
+  ASSERT_TRUE(ranges.Finish().ok()) << ranges.Finish();
+  EXPECT_EQ(config.observation_low, (std::vector<double>{-1, -2}));
+  EXPECT_EQ(config.observation_high, (std::vector<double>{1, 2}));
+  EXPECT_TRUE(Discretizer::Make(unbounded, Space::Discrete(2), config).ok());
+
+  Hyperparameters bad(Values{{"observation_low", "-1,x"}});
+  ReadDiscretizerConfig(bad, unbounded, Space::Discrete(2));
+  EXPECT_TRUE(absl::StrContains(bad.Finish().message(), "--observation_low=-1,x"));
+}
+
 }  // namespace
 }  // namespace gymrpc::agents
