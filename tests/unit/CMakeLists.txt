@@ -21,7 +21,7 @@ gymrpc_add_test(NAME train_loop_test SOURCES train_loop_test.cc LIBS gymrpc_trai
 gymrpc_add_test(NAME schedule_test SOURCES schedule_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME exploration_test SOURCES exploration_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME discretizer_test SOURCES discretizer_test.cc LIBS gymrpc_agents)
-gymrpc_add_test(NAME tabular_agents_test SOURCES tabular_agents_test.cc LIBS gymrpc_agents gymrpc_envs)
+gymrpc_add_test(NAME tabular_agents_test SOURCES tabular_agents_test.cc LIBS gymrpc_agents gymrpc_physics)
 gymrpc_add_test(NAME planning_test SOURCES planning_test.cc LIBS gymrpc_agents gymrpc_envs)
 gymrpc_add_test(NAME replay_buffer_test SOURCES replay_buffer_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME dqn_test SOURCES dqn_test.cc LIBS gymrpc_train gymrpc_physics)

@@ -27,6 +27,7 @@
 #include "common/tensor.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
+#include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {
 namespace {
@@ -210,7 +211,7 @@ TEST(DdpgTest, SoftTargetUpdatesAfterEachTraining) {
 }
 
 TEST(DdpgTest, SaveAndLoad) {
-  const std::string dir = testing::TempDir();
+  const std::string dir = ::testing::TempDir();
   const Space obs = Space::Box(-1.0, 1.0, {3});
   const Space act = Space::Box(-2.0, 2.0, {1});
   auto a = MakeDdpg(obs, act, {{"hidden", "8"}}, 1);
@@ -241,46 +242,10 @@ TEST(DdpgTest, RejectsUnsupportedSpaces) {
           .ok());
 }
 
-class InProcessEnv final : public client::Env {
- public:
-  explicit InProcessEnv(std::unique_ptr<envs::Env> env) : env_(std::move(env)) {}
-  const Space& observation_space() const override { return env_->observation_space(); }
-  const Space& action_space() const override { return env_->action_space(); }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override {
-    return env_->Reset(seed, options);
-  }
-  absl::StatusOr<StepResult> Step(const Tensor& action) override { return env_->Step(action); }
-  absl::StatusOr<RenderFrame> Render() override { return env_->Render(); }
-  absl::Status Close() override { return absl::OkStatus(); }
+using testing::GreedyMean;
 
- private:
-  std::unique_ptr<envs::Env> env_;
-};
-
-std::unique_ptr<InProcessEnv> MakeEnv(const std::string& id) {
-  envs::Registry registry;
-  EXPECT_TRUE(envs::RegisterPhysicsEnvs(registry).ok());
-  absl::StatusOr<std::unique_ptr<envs::Env>> env = registry.Make(id);
-  if (!env.ok()) {
-    std::fprintf(stderr, "Make failed: %s\n", env.status().ToString().c_str());
-    std::abort();
-  }
-  return std::make_unique<InProcessEnv>(*std::move(env));
-}
-
-double GreedyMean(client::Env& env, Agent& agent, int episodes, uint64_t seed) {
-  double total = 0.0;
-  for (int k = 0; k < episodes; ++k) {
-    Tensor observation = env.Reset(seed + k, {})->observation;
-    while (true) {
-      absl::StatusOr<StepResult> step = env.Step(agent.Act(observation, false));
-      if (!step.ok()) return -1e9;
-      total += step->reward;
-      observation = step->observation;
-      if (step->terminated || step->truncated) break;
-    }
-  }
-  return total / episodes;
+std::unique_ptr<testing::InProcessEnv> MakeEnv(const std::string& id) {
+  return testing::MakeInProcessEnv(id);
 }
 
 TEST(DdpgTest, LearnsPendulum) {

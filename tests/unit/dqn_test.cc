@@ -27,6 +27,7 @@
 #include "common/tensor.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
+#include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {
 namespace {
@@ -274,7 +275,7 @@ TEST(DqnTest, RejectsUnsupportedSpacesAndSettings) {
 }
 
 TEST(DqnTest, SaveAndLoad) {
-  const std::string dir = testing::TempDir();
+  const std::string dir = ::testing::TempDir();
   const std::string path = dir + "/dqn_agent";
   const Space obs = Space::Box(-1.0, 1.0, {2});
   auto a = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}}, 1);
@@ -308,77 +309,11 @@ TEST(DqnTest, SaveAndLoad) {
   EXPECT_EQ(b->steps(), 7);
 }
 
-// A chain of n states, one-hot observed: action 1 moves right, 0 left. The last state pays 1
-// and terminates; truncated after max_steps.
-class ChainEnv final : public client::Env {
- public:
-  ChainEnv(int64_t n, int max_steps)
-      : n_(n), max_steps_(max_steps), obs_(Space::Discrete(n)), act_(Space::Discrete(2)) {}
-  const Space& observation_space() const override { return obs_; }
-  const Space& action_space() const override { return act_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
-    state_ = 0;
-    steps_ = 0;
-    return ResetResult{Tensor::Scalar(state_), {}};
-  }
-  absl::StatusOr<StepResult> Step(const Tensor& action) override {
-    state_ = action.AsInt64(0) == 1 ? state_ + 1 : std::max<int64_t>(state_ - 1, 0);
-    ++steps_;
-    const bool goal = state_ == n_ - 1;
-    return StepResult{Tensor::Scalar(state_), goal ? 1.0 : 0.0, goal, steps_ >= max_steps_, {}};
-  }
-  absl::StatusOr<RenderFrame> Render() override { return absl::UnimplementedError("no render"); }
-  absl::Status Close() override { return absl::OkStatus(); }
+using testing::ChainEnv;
+using testing::GreedyMean;
 
- private:
-  int64_t n_;
-  int max_steps_;
-  Space obs_;
-  Space act_;
-  int64_t state_ = 0;
-  int steps_ = 0;
-};
-
-class InProcessEnv final : public client::Env {
- public:
-  explicit InProcessEnv(std::unique_ptr<envs::Env> env) : env_(std::move(env)) {}
-  const Space& observation_space() const override { return env_->observation_space(); }
-  const Space& action_space() const override { return env_->action_space(); }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override {
-    return env_->Reset(seed, options);
-  }
-  absl::StatusOr<StepResult> Step(const Tensor& action) override { return env_->Step(action); }
-  absl::StatusOr<RenderFrame> Render() override { return env_->Render(); }
-  absl::Status Close() override { return absl::OkStatus(); }
-
- private:
-  std::unique_ptr<envs::Env> env_;
-};
-
-std::unique_ptr<InProcessEnv> MakeEnv(const std::string& id) {
-  envs::Registry registry;
-  EXPECT_TRUE(envs::RegisterPhysicsEnvs(registry).ok());
-  absl::StatusOr<std::unique_ptr<envs::Env>> env = registry.Make(id);
-  if (!env.ok()) {
-    std::fprintf(stderr, "Make failed: %s\n", env.status().ToString().c_str());
-    std::abort();
-  }
-  return std::make_unique<InProcessEnv>(*std::move(env));
-}
-
-double GreedyMean(client::Env& env, Agent& agent, int episodes, uint64_t seed) {
-  double total = 0.0;
-  for (int k = 0; k < episodes; ++k) {
-    Tensor observation = env.Reset(seed + k, {})->observation;
-    while (true) {
-      absl::StatusOr<StepResult> step = env.Step(agent.Act(observation, false));
-      if (!step.ok()) return -1e9;
-      total += step->reward;
-      observation = step->observation;
-      if (step->terminated || step->truncated) break;
-    }
-  }
-  return total / episodes;
+std::unique_ptr<testing::InProcessEnv> MakeEnv(const std::string& id) {
+  return testing::MakeInProcessEnv(id);
 }
 
 struct LearnResult {

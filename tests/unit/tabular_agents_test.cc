@@ -25,77 +25,17 @@
 #include "common/gym_types.h"
 #include "common/space.h"
 #include "common/tensor.h"
-#include "envs/registry.h"
-#include "envs/toy_text/register_toy_text.h"
+#include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {
 namespace {
 
 using Values = std::map<std::string, std::string>;
 
-// A chain of n states; action 1 moves right, action 0 left (staying at 0). Entering the last
-// state pays 1 and terminates; each other step pays 0. Truncated after max_steps.
-class ChainEnv final : public client::Env {
- public:
-  ChainEnv(int64_t n, int max_steps)
-      : n_(n),
-        max_steps_(max_steps),
-        observation_space_(Space::Discrete(n)),
-        action_space_(Space::Discrete(2)) {}
+using testing::ChainEnv;
+using testing::InProcessEnv;
 
-  const Space& observation_space() const override { return observation_space_; }
-  const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
-    state_ = 0;
-    steps_ = 0;
-    return ResetResult{Tensor::Scalar(state_), {}};
-  }
-  absl::StatusOr<StepResult> Step(const Tensor& action) override {
-    state_ = action.AsInt64(0) == 1 ? state_ + 1 : std::max<int64_t>(state_ - 1, 0);
-    ++steps_;
-    const bool goal = state_ == n_ - 1;
-    return StepResult{Tensor::Scalar(state_), goal ? 1.0 : 0.0, goal, steps_ >= max_steps_, {}};
-  }
-  absl::StatusOr<RenderFrame> Render() override { return absl::UnimplementedError("no render"); }
-  absl::Status Close() override { return absl::OkStatus(); }
-
- private:
-  int64_t n_;
-  int max_steps_;
-  Space observation_space_;
-  Space action_space_;
-  int64_t state_ = 0;
-  int steps_ = 0;
-};
-
-// A registered environment run in-process, seen through the client's interface.
-class InProcessEnv final : public client::Env {
- public:
-  explicit InProcessEnv(std::unique_ptr<envs::Env> env) : env_(std::move(env)) {}
-  const Space& observation_space() const override { return env_->observation_space(); }
-  const Space& action_space() const override { return env_->action_space(); }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override {
-    return env_->Reset(seed, options);
-  }
-  absl::StatusOr<StepResult> Step(const Tensor& action) override { return env_->Step(action); }
-  absl::StatusOr<RenderFrame> Render() override { return env_->Render(); }
-  absl::Status Close() override { return absl::OkStatus(); }
-  const TransitionModel& model() const { return *env_->transition_model(); }
-
- private:
-  std::unique_ptr<envs::Env> env_;
-};
-
-std::unique_ptr<InProcessEnv> MakeTaxi() {
-  envs::Registry registry;
-  EXPECT_TRUE(envs::RegisterToyTextEnvs(registry).ok());
-  absl::StatusOr<std::unique_ptr<envs::Env>> env = registry.Make("Taxi-v3");
-  if (!env.ok()) {
-    std::fprintf(stderr, "Make failed: %s\n", env.status().ToString().c_str());
-    std::abort();
-  }
-  return std::make_unique<InProcessEnv>(*std::move(env));
-}
+std::unique_ptr<InProcessEnv> MakeTaxi() { return testing::MakeInProcessEnv("Taxi-v3"); }
 
 // One episode: training (explore, Observe, EndEpisode) or greedy evaluation. The return.
 double RunEpisode(client::Env& env, Agent& agent, bool train, std::optional<uint64_t> seed) {
