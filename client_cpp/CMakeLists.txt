@@ -12,6 +12,7 @@ gymrpc_set_warnings(gymrpc_nn)
 # The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
 add_library(gymrpc_agents
   agents/action_noise.cc
+  agents/agent_file.cc
   agents/ddpg.cc
   agents/discretizer.cc
   agents/dqn.cc

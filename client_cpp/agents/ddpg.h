@@ -33,7 +33,7 @@
 // Metrics: "noise_scale", "critic_loss", "actor_loss" and "q" (means over the last 100 updates;
 // q is the batch mean of Q(s, mu(s))), "steps".
 //
-// Save writes an agent file (dqn.h's AgentFile) of kind "ddpg" with the spaces, the step count,
+// Save writes an agent file (agent_file.h) of kind "ddpg" with the spaces, the step count,
 // the actor and the critic; Load checks them and copies both into the targets.
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_DDPG_H_
 #define GYMRPC_CLIENT_CPP_AGENTS_DDPG_H_

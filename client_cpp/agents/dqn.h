@@ -47,7 +47,7 @@
 // Metrics: "epsilon" (current), "loss" and "q" (means over the last 100 updates of the batch
 // loss and of the batch mean of max_a Q(s, a)), "steps".
 //
-// Save writes an agent file (AgentFile below) of kind "dqn" holding the spaces, the dueling flag,
+// Save writes an agent file (agent_file.h) of kind "dqn" holding the spaces, the dueling flag,
 // the step count and the Q network; Load checks kind and spaces, loads the network (and copies
 // it into the target) and resumes the step count; a failed Load changes nothing.
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_DQN_H_
@@ -63,6 +63,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "client_cpp/agents/agent.h"
+#include "client_cpp/agents/agent_file.h"
 #include "client_cpp/agents/hyperparameters.h"
 #include "client_cpp/agents/replay_buffer.h"
 #include "client_cpp/agents/schedule.h"
@@ -102,22 +103,6 @@ void DuelingBackward(const Eigen::Ref<const nn::MatrixX<T>>& grad_q,
 absl::StatusOr<int> EncodedObservationSize(const Space& space);
 // Writes the encoding of `observation` to out[0 .. EncodedObservationSize).
 void EncodeObservation(const Space& space, const Tensor& observation, float* out);
-
-// The file format of the neural agents (DQN, DDPG): a text header of "key value" lines, the
-// first "gymrpc-agent 1" and one of them "kind NAME", ended by "end", then each network as a
-// line with its byte count followed by nn::BasicMlp::Serialize bytes.
-struct AgentFile {
-  std::map<std::string, std::string> fields;  // includes "kind"
-  std::vector<std::string> networks;
-
-  // Written to path.tmp and renamed over path.
-  absl::Status Save(const std::string& path) const;
-  // NotFound / DataLoss with the path; then InvalidArgument when the kind is not `kind` or a
-  // field of `expected` differs (naming both values).
-  static absl::StatusOr<AgentFile> Load(const std::string& path, const std::string& kind,
-                                        const std::map<std::string, std::string>& expected,
-                                        size_t num_networks);
-};
 
 struct DqnConfig {
   std::vector<int> hidden = {64, 64};
