@@ -26,3 +26,4 @@ gymrpc_add_test(NAME planning_test SOURCES planning_test.cc LIBS gymrpc_agents g
 gymrpc_add_test(NAME replay_buffer_test SOURCES replay_buffer_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME dqn_test SOURCES dqn_test.cc LIBS gymrpc_train gymrpc_physics)
 gymrpc_add_test(NAME ddpg_test SOURCES ddpg_test.cc LIBS gymrpc_train gymrpc_physics)
+gymrpc_add_test(NAME grid_world_learning_test SOURCES grid_world_learning_test.cc LIBS gymrpc_train gymrpc_physics)
