@@ -9,39 +9,12 @@
 #include "client_cpp/agents/planning.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
-#include "tests/integration/server_process.h"
+#include "tests/integration/shared_server_test.h"
 
 namespace gymrpc::agents {
 namespace {
 
-class LearningTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-        testing::ServerProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = std::move(*server).release();
-    channel_ = new std::shared_ptr<grpc::Channel>(
-        grpc::CreateChannel(server_->target(), grpc::InsecureChannelCredentials()));
-  }
-  static void TearDownTestSuite() {
-    delete channel_;
-    delete server_;
-  }
-
-  static std::unique_ptr<client::RemoteEnv> Make(const std::string& id, const Struct& kwargs = {}) {
-    absl::StatusOr<std::unique_ptr<client::RemoteEnv>> env =
-        client::RemoteEnv::Make(*channel_, id, kwargs);
-    EXPECT_TRUE(env.ok()) << env.status();
-    return env.ok() ? std::move(*env) : nullptr;
-  }
-
-  static testing::ServerProcess* server_;
-  static std::shared_ptr<grpc::Channel>* channel_;
-};
-
-testing::ServerProcess* LearningTest::server_ = nullptr;
-std::shared_ptr<grpc::Channel>* LearningTest::channel_ = nullptr;
+class LearningTest : public testing::SharedServerTest {};
 
 // Taxi's 300 starting states: passenger at a stand (0-3), destination another stand.
 std::vector<int64_t> TaxiStartStates() {
@@ -69,7 +42,7 @@ double GreedyReturn(Agent& agent, const TransitionModel& model, int64_t state) {
 }
 
 TEST_F(LearningTest, ValueIterationOverTheWireGivesTheSlidesTable) {
-  std::unique_ptr<client::RemoteEnv> env = Make("GridWorld-v0", {{"preset", "3x4"}});
+  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("GridWorld-v0", {{"preset", "3x4"}});
   ASSERT_NE(env, nullptr);
   absl::StatusOr<TransitionModel> model = env->GetTransitionModel();
   ASSERT_TRUE(model.ok()) << model.status();
@@ -99,8 +72,8 @@ TEST_F(LearningTest, ValueIterationOverTheWireGivesTheSlidesTable) {
 }
 
 TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
-  std::unique_ptr<client::RemoteEnv> env = Make("Taxi-v3");
-  std::unique_ptr<client::RemoteEnv> eval_env = Make("Taxi-v3");
+  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("Taxi-v3");
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Taxi-v3");
   ASSERT_TRUE(env && eval_env);
   absl::StatusOr<TransitionModel> model = env->GetTransitionModel();
   ASSERT_TRUE(model.ok()) << model.status();
@@ -141,8 +114,8 @@ TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
 }
 
 TEST_F(LearningTest, SarsaOnTaxiReachesAGreedyMeanOf7Point5) {
-  std::unique_ptr<client::RemoteEnv> env = Make("Taxi-v3");
-  std::unique_ptr<client::RemoteEnv> eval_env = Make("Taxi-v3");
+  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("Taxi-v3");
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Taxi-v3");
   ASSERT_TRUE(env && eval_env);
   // SARSA's on-policy targets are noisier: a smaller step (0.5 never reaches 7.5).
   Hyperparameters hyperparameters({{"learning_rate", "0.2"}, {"discount", "0.99"}});
@@ -157,8 +130,8 @@ TEST_F(LearningTest, SarsaOnTaxiReachesAGreedyMeanOf7Point5) {
 }
 
 TEST_F(LearningTest, DqnOverTheWireBalancesCartPole) {
-  std::unique_ptr<client::RemoteEnv> env = Make("CartPole-v1");
-  std::unique_ptr<client::RemoteEnv> eval_env = Make("CartPole-v1");
+  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("CartPole-v1");
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("CartPole-v1");
   ASSERT_TRUE(env && eval_env);
   // Stable-Baselines3 zoo's CartPole-v1 settings, with a 64-64 network.
   Hyperparameters hyperparameters({{"hidden", "64,64"},
@@ -185,8 +158,8 @@ TEST_F(LearningTest, DqnOverTheWireBalancesCartPole) {
 }
 
 TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUp) {
-  std::unique_ptr<client::RemoteEnv> env = Make("Pendulum-v1");
-  std::unique_ptr<client::RemoteEnv> eval_env = Make("Pendulum-v1");
+  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("Pendulum-v1");
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Pendulum-v1");
   ASSERT_TRUE(env && eval_env);
   Hyperparameters hyperparameters({{"hidden", "64,64"},
                                    {"discount", "0.98"},

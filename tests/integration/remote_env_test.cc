@@ -8,45 +8,14 @@
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
-#include "tests/integration/server_process.h"
+#include "tests/integration/shared_server_test.h"
 
 namespace gymrpc::client {
 namespace {
 
 using ::testing::HasSubstr;
 
-class RemoteEnvTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-        testing::ServerProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = std::move(*server).release();
-    channel_ = new std::shared_ptr<grpc::Channel>(
-        grpc::CreateChannel(server_->target(), grpc::InsecureChannelCredentials()));
-  }
-  static void TearDownTestSuite() {
-    delete channel_;
-    if (server_ != nullptr) {
-      EXPECT_EQ(server_->Stop(), 0);
-    }
-    delete server_;
-  }
-
-  static std::unique_ptr<RemoteEnv> MakeOrDie(std::string_view id, const Struct& kwargs = {},
-                                              MakeOptions options = {}) {
-    absl::StatusOr<std::unique_ptr<RemoteEnv>> env =
-        RemoteEnv::Make(*channel_, id, kwargs, options);
-    EXPECT_TRUE(env.ok()) << env.status();
-    return env.ok() ? std::move(*env) : nullptr;
-  }
-
-  static testing::ServerProcess* server_;
-  static std::shared_ptr<grpc::Channel>* channel_;
-};
-
-testing::ServerProcess* RemoteEnvTest::server_ = nullptr;
-std::shared_ptr<grpc::Channel>* RemoteEnvTest::channel_ = nullptr;
+class RemoteEnvTest : public testing::SharedServerTest {};
 
 TEST_F(RemoteEnvTest, ListEnvsDescribesEveryEnvironment) {
   absl::StatusOr<std::vector<v1::EnvSpec>> specs = ListEnvs(*channel_);
