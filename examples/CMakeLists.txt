@@ -13,3 +13,19 @@ gymrpc_set_warnings(pid_baseline)
 add_executable(q_learning_taxi q_learning_taxi.cc)
 target_link_libraries(q_learning_taxi PRIVATE gymrpc_train gflags)
 gymrpc_set_warnings(q_learning_taxi)
+
+add_executable(value_iteration_grid_world value_iteration_grid_world.cc)
+target_link_libraries(value_iteration_grid_world PRIVATE gymrpc_train gflags absl::strings)
+gymrpc_set_warnings(value_iteration_grid_world)
+
+add_executable(dqn_cart_pole dqn_cart_pole.cc)
+target_link_libraries(dqn_cart_pole PRIVATE gymrpc_train gflags)
+gymrpc_set_warnings(dqn_cart_pole)
+
+add_executable(ddpg_pendulum ddpg_pendulum.cc)
+target_link_libraries(ddpg_pendulum PRIVATE gymrpc_train gflags)
+gymrpc_set_warnings(ddpg_pendulum)
+
+add_executable(ddpg_elevator ddpg_elevator.cc)
+target_link_libraries(ddpg_elevator PRIVATE gymrpc_train gflags)
+gymrpc_set_warnings(ddpg_elevator)

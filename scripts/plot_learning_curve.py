@@ -7,6 +7,7 @@ their moving average and the evaluations against the environment steps:
 
     /usr/bin/python3 scripts/plot_learning_curve.py runs/taxi \
         [--out runs/taxi/learning_curve.png] [--window 100] [--title TEXT]
+        [--baseline RETURN --baseline_label "PID alone"] [--ylim LOW HIGH]
 
 Uses Debian's python3-matplotlib (installed by scripts/setup), hence
 /usr/bin/python3.
@@ -48,6 +49,11 @@ def main():
     parser.add_argument("--out", type=pathlib.Path)
     parser.add_argument("--window", type=int, default=100)
     parser.add_argument("--title", default=None)
+    parser.add_argument("--baseline", type=float, default=None,
+                        help="a reference return drawn as a horizontal line")
+    parser.add_argument("--baseline_label", default="baseline")
+    parser.add_argument("--ylim", type=float, nargs=2, default=None,
+                        help="the return axis' range (early episodes can dwarf the rest)")
     args = parser.parse_args()
 
     episodes = read_rows(args.run_dir / "episodes.csv")
@@ -67,6 +73,11 @@ def main():
                   [float(row["mean_return"]) for row in evaluations],
                   "o-", color="tab:orange", markersize=3,
                   label="greedy evaluation (mean)")
+    if args.baseline is not None:
+        axes.axhline(args.baseline, color="tab:green", linestyle="--",
+                     label=args.baseline_label)
+    if args.ylim:
+        axes.set_ylim(*args.ylim)
     axes.set_xlabel("environment steps")
     axes.set_ylabel("return")
     axes.set_title(args.title or args.run_dir.name)

@@ -27,6 +27,7 @@ double Mean(const std::vector<double>& values) {
 
 absl::StatusOr<DdpgConfig> ReadDdpgConfig(Hyperparameters& h) {
   DdpgConfig c;
+  c.observation_scaling = ReadObservationScaling(h);
   std::vector<int64_t> default_hidden(c.hidden.begin(), c.hidden.end());
   std::vector<int64_t> hidden = h.IntList("hidden", default_hidden);
   c.hidden.assign(hidden.begin(), hidden.end());
@@ -68,7 +69,9 @@ absl::StatusOr<std::unique_ptr<DdpgAgent>> DdpgAgent::Make(const Space& observat
           absl::StrCat("ddpg needs finite action bounds, not those of ", action_space.ToString()));
     }
   }
-  ASSIGN_OR_RETURN(int input_size, EncodedObservationSize(observation_space));
+  ASSIGN_OR_RETURN(ObservationEncoder encoder,
+                   ObservationEncoder::Make(observation_space, config.observation_scaling));
+  const int input_size = encoder.size();
   if (!(config.discount >= 0.0 && config.discount <= 1.0) ||
       !(config.tau >= 0.0 && config.tau <= 1.0) || config.batch_size < 1 ||
       config.buffer_size < 1 || config.train_frequency < 1) {
@@ -93,17 +96,18 @@ absl::StatusOr<std::unique_ptr<DdpgAgent>> DdpgAgent::Make(const Space& observat
                    nn::Adam::Create(critic, {.learning_rate = config.critic_learning_rate}));
   ASSIGN_OR_RETURN(ActionNoise noise, ActionNoise::Make(config.noise, action_size));
   return std::unique_ptr<DdpgAgent>(new DdpgAgent(
-      observation_space, action_space, config, input_size, std::move(actor), std::move(critic),
-      std::move(actor_adam), std::move(critic_adam), std::move(noise), seed));
+      observation_space, action_space, config, std::move(encoder), std::move(actor),
+      std::move(critic), std::move(actor_adam), std::move(critic_adam), std::move(noise), seed));
 }
 
 DdpgAgent::DdpgAgent(Space observation_space, Space action_space, const DdpgConfig& config,
-                     int input_size, nn::Mlp actor, nn::Mlp critic, nn::Adam actor_adam,
+                     ObservationEncoder encoder, nn::Mlp actor, nn::Mlp critic, nn::Adam actor_adam,
                      nn::Adam critic_adam, ActionNoise noise, uint64_t seed)
     : observation_space_(std::move(observation_space)),
       action_space_(std::move(action_space)),
       config_(config),
-      input_size_(input_size),
+      encoder_(std::move(encoder)),
+      input_size_(encoder_.size()),
       action_size_(static_cast<int>(NumElements(action_space_.shape()))),
       actor_(std::move(actor)),
       critic_(std::move(critic)),
@@ -112,15 +116,15 @@ DdpgAgent::DdpgAgent(Space observation_space, Space action_space, const DdpgConf
       actor_adam_(std::move(actor_adam)),
       critic_adam_(std::move(critic_adam)),
       noise_(std::move(noise)),
-      buffer_(config.buffer_size, input_size, action_size_),
+      buffer_(config.buffer_size, input_size_, action_size_),
       explore_rng_(seed),
       sample_rng_(seed ^ kSampleStream),
-      act_input_(input_size),
+      act_input_(input_size_),
       act_u_(action_size_),
       noise_buf_(action_size_),
       act_action_(action_size_),
-      obs_buf_(input_size),
-      next_obs_buf_(input_size),
+      obs_buf_(input_size_),
+      next_obs_buf_(input_size_),
       u_buf_(action_size_) {
   const int b = config_.batch_size;
   for (nn::Mlp* net : {&actor_, &critic_, &actor_target_, &critic_target_}) net->Reserve(b);
@@ -155,7 +159,7 @@ Tensor DdpgAgent::Act(const Tensor& observation, bool explore) {
       act_u_(i) = static_cast<float>(explore_rng_.Uniform(-1.0, 1.0));
     }
   } else {
-    EncodeObservation(observation_space_, observation, act_input_.data());
+    encoder_.Encode(observation, act_input_.data());
     act_u_ = *actor_.Forward(act_input_);
     if (explore) {
       noise_.Sample(steps_, explore_rng_, noise_buf_.data());
@@ -212,8 +216,8 @@ void DdpgAgent::TrainOnBatch(const ReplayBuffer::Batch& batch) {
 }
 
 void DdpgAgent::Observe(const Experience& experience) {
-  EncodeObservation(observation_space_, experience.observation, obs_buf_.data());
-  EncodeObservation(observation_space_, experience.next_observation, next_obs_buf_.data());
+  encoder_.Encode(experience.observation, obs_buf_.data());
+  encoder_.Encode(experience.next_observation, next_obs_buf_.data());
   UnscaleAction(experience.action, u_buf_.data());
   buffer_.Add(obs_buf_.data(), u_buf_.data(), static_cast<float>(experience.reward),
               next_obs_buf_.data(), experience.terminated);
@@ -238,6 +242,7 @@ std::map<std::string, double> DdpgAgent::Metrics() const {
 
 std::map<std::string, std::string> DdpgAgent::FileFields() const {
   return {{"observation_space", observation_space_.ToString()},
+          {"observation_scaling", ObservationScalingName(encoder_.scaling())},
           {"action_space", action_space_.ToString()}};
 }
 

@@ -1,6 +1,6 @@
 // DDPG: deep deterministic policy gradient (Lillicrap et al. 2016), as Stable-Baselines3's DDPG
 // (TD3 without the twin critics, target smoothing and delay). Box actions only, with finite
-// bounds; Box or Discrete (one-hot) observations.
+// bounds; Box or Discrete (one-hot) observations (observation_encoder.h).
 //
 // The actor mu(s) is an MLP with a tanh output u in [-1, 1]^m; the environment gets
 //   a = low + (u + 1) / 2 * (high - low).
@@ -17,6 +17,7 @@
 // u = clip(mu(s) + noise, -1, 1) with the noise of action_noise.h (reset at each episode end).
 //
 // Hyperparameters (gymrpc-train flags):
+//   observation_scaling    none     none or bounds (observation_encoder.h)
 //   hidden                 64,64    hidden sizes of actor and critic (SB3: 400,300)
 //   activation             relu     relu or tanh (hidden layers)
 //   actor_learning_rate    1e-3
@@ -33,8 +34,8 @@
 // Metrics: "noise_scale", "critic_loss", "actor_loss" and "q" (means over the last 100 updates;
 // q is the batch mean of Q(s, mu(s))), "steps".
 //
-// Save writes an agent file (agent_file.h) of kind "ddpg" with the spaces, the step count,
-// the actor and the critic; Load checks them and copies both into the targets.
+// Save writes an agent file (agent_file.h) of kind "ddpg" with the spaces, the observation scaling,
+// the step count, the actor and the critic; Load checks them and copies both into the targets.
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_DDPG_H_
 #define GYMRPC_CLIENT_CPP_AGENTS_DDPG_H_
 
@@ -50,6 +51,7 @@
 #include "client_cpp/agents/action_noise.h"
 #include "client_cpp/agents/agent.h"
 #include "client_cpp/agents/hyperparameters.h"
+#include "client_cpp/agents/observation_encoder.h"
 #include "client_cpp/agents/replay_buffer.h"
 #include "client_cpp/nn/adam.h"
 #include "client_cpp/nn/mlp.h"
@@ -84,6 +86,7 @@ T DdpgActorLoss(nn::BasicMlp<T>& actor, nn::BasicMlp<T>& critic,
 }
 
 struct DdpgConfig {
+  ObservationScaling observation_scaling = ObservationScaling::kNone;
   std::vector<int> hidden = {64, 64};
   nn::Activation activation = nn::Activation::kRelu;
   double actor_learning_rate = 1e-3;
@@ -135,14 +138,15 @@ class DdpgAgent final : public Agent {
   int64_t steps() const { return steps_; }
 
  private:
-  DdpgAgent(Space observation_space, Space action_space, const DdpgConfig& config, int input_size,
-            nn::Mlp actor, nn::Mlp critic, nn::Adam actor_adam, nn::Adam critic_adam,
-            ActionNoise noise, uint64_t seed);
+  DdpgAgent(Space observation_space, Space action_space, const DdpgConfig& config,
+            ObservationEncoder encoder, nn::Mlp actor, nn::Mlp critic, nn::Adam actor_adam,
+            nn::Adam critic_adam, ActionNoise noise, uint64_t seed);
   std::map<std::string, std::string> FileFields() const;
 
   Space observation_space_;
   Space action_space_;
   DdpgConfig config_;
+  ObservationEncoder encoder_;
   int input_size_;
   int action_size_;
   nn::Mlp actor_;

@@ -22,31 +22,9 @@ constexpr uint64_t kSampleStream = 0x9e3779b97f4a7c15;
 
 }  // namespace
 
-absl::StatusOr<int> EncodedObservationSize(const Space& space) {
-  switch (space.kind()) {
-    case Space::Kind::kBox:
-      return static_cast<int>(NumElements(space.shape()));
-    case Space::Kind::kDiscrete:
-      return static_cast<int>(space.n());
-    default:
-      return absl::InvalidArgumentError(absl::StrCat("observation space ", space.ToString(),
-                                                     ": expected a Box or a Discrete space"));
-  }
-}
-
-void EncodeObservation(const Space& space, const Tensor& observation, float* out) {
-  if (space.kind() == Space::Kind::kDiscrete) {
-    std::fill(out, out + space.n(), 0.0f);
-    const int64_t index = observation.AsInt64(0) - space.start();
-    if (index >= 0 && index < space.n()) out[index] = 1.0f;
-    return;
-  }
-  const int64_t size = observation.size();
-  for (int64_t i = 0; i < size; ++i) out[i] = static_cast<float>(observation.AsDouble(i));
-}
-
 absl::StatusOr<DqnConfig> ReadDqnConfig(Hyperparameters& h) {
   DqnConfig c;
+  c.observation_scaling = ReadObservationScaling(h);
   std::vector<int64_t> default_hidden(c.hidden.begin(), c.hidden.end());
   std::vector<int64_t> hidden = h.IntList("hidden", default_hidden);
   c.hidden.assign(hidden.begin(), hidden.end());
@@ -94,7 +72,9 @@ absl::StatusOr<std::unique_ptr<DqnAgent>> DqnAgent::Make(const Space& observatio
     return absl::InvalidArgumentError(
         absl::StrCat("dqn needs a Discrete action space, not ", action_space.ToString()));
   }
-  ASSIGN_OR_RETURN(int input_size, EncodedObservationSize(observation_space));
+  ASSIGN_OR_RETURN(ObservationEncoder encoder,
+                   ObservationEncoder::Make(observation_space, config.observation_scaling));
+  const int input_size = encoder.size();
   if (!(config.discount >= 0.0 && config.discount <= 1.0) ||
       !(config.tau >= 0.0 && config.tau <= 1.0) || config.batch_size < 1 ||
       config.buffer_size < 1 || config.train_frequency < 1 || config.target_update_interval < 1 ||
@@ -110,29 +90,31 @@ absl::StatusOr<std::unique_ptr<DqnAgent>> DqnAgent::Make(const Space& observatio
   ASSIGN_OR_RETURN(nn::Mlp q, nn::Mlp::Create(mlp, seed));
   ASSIGN_OR_RETURN(nn::Adam adam, nn::Adam::Create(q, {.learning_rate = config.learning_rate}));
   ASSIGN_OR_RETURN(Schedule epsilon, Schedule::Make(config.epsilon));
-  return std::unique_ptr<DqnAgent>(new DqnAgent(observation_space, action_space, config, input_size,
-                                                std::move(q), std::move(adam), std::move(epsilon),
-                                                seed));
+  return std::unique_ptr<DqnAgent>(new DqnAgent(observation_space, action_space, config,
+                                                std::move(encoder), std::move(q), std::move(adam),
+                                                std::move(epsilon), seed));
 }
 
 DqnAgent::DqnAgent(Space observation_space, Space action_space, const DqnConfig& config,
-                   int input_size, nn::Mlp q, nn::Adam adam, Schedule epsilon, uint64_t seed)
+                   ObservationEncoder encoder, nn::Mlp q, nn::Adam adam, Schedule epsilon,
+                   uint64_t seed)
     : observation_space_(std::move(observation_space)),
       action_space_(std::move(action_space)),
       config_(config),
-      input_size_(input_size),
+      encoder_(std::move(encoder)),
+      input_size_(encoder_.size()),
       num_actions_(static_cast<int>(action_space_.n())),
       q_(std::move(q)),
       target_(q_),
       adam_(std::move(adam)),
       epsilon_schedule_(std::move(epsilon)),
-      buffer_(config.buffer_size, input_size, 1),
+      buffer_(config.buffer_size, input_size_, 1),
       explore_rng_(seed),
       sample_rng_(seed ^ kSampleStream),
-      act_input_(input_size),
+      act_input_(input_size_),
       act_values_(num_actions_),
-      obs_buf_(input_size),
-      next_obs_buf_(input_size),
+      obs_buf_(input_size_),
+      next_obs_buf_(input_size_),
       recent_loss_(),
       recent_q_() {
   const int b = config_.batch_size;
@@ -169,7 +151,7 @@ Tensor DqnAgent::Act(const Tensor& observation, bool explore) {
   if (explore && steps_ < config_.learning_starts) {
     action = explore_rng_.Integers(0, num_actions_);
   } else {
-    EncodeObservation(observation_space_, observation, act_input_.data());
+    encoder_.Encode(observation, act_input_.data());
     const Eigen::MatrixXf& q = QValues(act_input_);
     for (int a = 0; a < num_actions_; ++a) act_values_[a] = q(a, 0);
     action = explore ? EpsilonGreedyAction(act_values_, epsilon(), explore_rng_)
@@ -242,8 +224,8 @@ float DqnAgent::TrainOnBatch(const ReplayBuffer::Batch& batch) {
 }
 
 void DqnAgent::Observe(const Experience& experience) {
-  EncodeObservation(observation_space_, experience.observation, obs_buf_.data());
-  EncodeObservation(observation_space_, experience.next_observation, next_obs_buf_.data());
+  encoder_.Encode(experience.observation, obs_buf_.data());
+  encoder_.Encode(experience.next_observation, next_obs_buf_.data());
   const float action = static_cast<float>(experience.action.AsInt64(0) - action_space_.start());
   buffer_.Add(obs_buf_.data(), &action, static_cast<float>(experience.reward), next_obs_buf_.data(),
               experience.terminated);
@@ -278,6 +260,7 @@ std::map<std::string, double> DqnAgent::Metrics() const {
 
 std::map<std::string, std::string> DqnAgent::FileFields() const {
   return {{"observation_space", observation_space_.ToString()},
+          {"observation_scaling", ObservationScalingName(encoder_.scaling())},
           {"action_space", action_space_.ToString()},
           {"dueling", config_.dueling ? "true" : "false"}};
 }

@@ -1,7 +1,7 @@
 // DQN: deep Q-learning with experience replay and a target network (Mnih et al. 2015), with
 // the Double DQN target (van Hasselt et al. 2016) and the dueling head (Wang et al. 2016) as
-// options. Discrete actions only; Box observations are fed as their float values, Discrete
-// observations as one-hot vectors.
+// options. Discrete actions only; Box observations are fed as their float values (optionally
+// rescaled by their bounds), Discrete observations as one-hot vectors (observation_encoder.h).
 //
 // Each training step (s, a, r, s', terminated) goes to a replay buffer (replay_buffer.h). Every
 // `train_frequency` steps, once more than `learning_starts` steps were taken, the agent runs
@@ -23,6 +23,7 @@
 // epsilon-greedy with epsilon from a schedule over environment steps (schedule.h).
 //
 // Hyperparameters (gymrpc-train flags):
+//   observation_scaling      none     none or bounds (observation_encoder.h)
 //   hidden                   64,64    hidden layer sizes ("" for a linear Q function)
 //   activation               relu     relu or tanh
 //   dueling                  false
@@ -47,9 +48,10 @@
 // Metrics: "epsilon" (current), "loss" and "q" (means over the last 100 updates of the batch
 // loss and of the batch mean of max_a Q(s, a)), "steps".
 //
-// Save writes an agent file (agent_file.h) of kind "dqn" holding the spaces, the dueling flag,
-// the step count and the Q network; Load checks kind and spaces, loads the network (and copies
-// it into the target) and resumes the step count; a failed Load changes nothing.
+// Save writes an agent file (agent_file.h) of kind "dqn" holding the spaces, the observation
+// scaling, the dueling flag, the step count and the Q network; Load checks kind and spaces, loads
+// the network (and copies it into the target) and resumes the step count; a failed Load changes
+// nothing.
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_DQN_H_
 #define GYMRPC_CLIENT_CPP_AGENTS_DQN_H_
 
@@ -65,6 +67,7 @@
 #include "client_cpp/agents/agent.h"
 #include "client_cpp/agents/agent_file.h"
 #include "client_cpp/agents/hyperparameters.h"
+#include "client_cpp/agents/observation_encoder.h"
 #include "client_cpp/agents/replay_buffer.h"
 #include "client_cpp/agents/schedule.h"
 #include "client_cpp/nn/adam.h"
@@ -98,13 +101,8 @@ void DuelingBackward(const Eigen::Ref<const nn::MatrixX<T>>& grad_q,
   }
 }
 
-// The size of the float vector an observation of `space` becomes (Box: its elements;
-// Discrete: n, one-hot); InvalidArgument for other spaces.
-absl::StatusOr<int> EncodedObservationSize(const Space& space);
-// Writes the encoding of `observation` to out[0 .. EncodedObservationSize).
-void EncodeObservation(const Space& space, const Tensor& observation, float* out);
-
 struct DqnConfig {
+  ObservationScaling observation_scaling = ObservationScaling::kNone;
   std::vector<int> hidden = {64, 64};
   nn::Activation activation = nn::Activation::kRelu;
   bool dueling = false;
@@ -168,8 +166,8 @@ class DqnAgent final : public Agent {
   int num_actions() const { return num_actions_; }
 
  private:
-  DqnAgent(Space observation_space, Space action_space, const DqnConfig& config, int input_size,
-           nn::Mlp q, nn::Adam adam, Schedule epsilon, uint64_t seed);
+  DqnAgent(Space observation_space, Space action_space, const DqnConfig& config,
+           ObservationEncoder encoder, nn::Mlp q, nn::Adam adam, Schedule epsilon, uint64_t seed);
 
   // Network output (raw) to Q values in `q` (num_actions x batch).
   void ToQ(const nn::Mlp::ConstMatrixMap& out, Eigen::MatrixXf* q);
@@ -178,6 +176,7 @@ class DqnAgent final : public Agent {
   Space observation_space_;
   Space action_space_;
   DqnConfig config_;
+  ObservationEncoder encoder_;
   int input_size_;
   int num_actions_;
   nn::Mlp q_;

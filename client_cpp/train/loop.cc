@@ -51,7 +51,7 @@ std::string Format(double value) { return absl::StrCat(value); }
 }  // namespace
 
 absl::StatusOr<Evaluation> Evaluate(client::Env& env, agents::Agent& agent, int episodes,
-                                    uint64_t first_seed) {
+                                    uint64_t first_seed, const EvaluationStepCallback& on_step) {
   Evaluation evaluation;
   for (int k = 0; k < episodes; ++k) {
     ASSIGN_OR_RETURN(ResetResult reset, env.Reset(first_seed + k, {}));
@@ -60,6 +60,7 @@ absl::StatusOr<Evaluation> Evaluate(client::Env& env, agents::Agent& agent, int 
     int64_t length = 0;
     for (bool done = false; !done;) {
       ASSIGN_OR_RETURN(StepResult step, env.Step(agent.Act(observation, /*explore=*/false)));
+      if (on_step) on_step(k, step);
       episode_return += step.reward;
       ++length;
       done = step.terminated || step.truncated;
@@ -120,6 +121,9 @@ absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, ag
       result.best_eval_step = result.steps;
       RETURN_IF_ERROR(agent.Save(directory.File("best_policy")));
     }
+    if (options.stop_at_eval_return && evaluation.mean_return >= *options.stop_at_eval_return) {
+      result.stopped_early = true;
+    }
     if (eval_csv) {
       RETURN_IF_ERROR(
           eval_csv->Write({absl::StrCat(result.steps), absl::StrCat(result.episodes),
@@ -131,7 +135,7 @@ absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, ag
 
   std::optional<uint64_t> seed = options.seed;
   auto budget_left = [&] {
-    return (options.max_steps <= 0 || result.steps < options.max_steps) &&
+    return !result.stopped_early && (options.max_steps <= 0 || result.steps < options.max_steps) &&
            (options.max_episodes <= 0 || result.episodes < options.max_episodes);
   };
   while (budget_left()) {
@@ -157,6 +161,7 @@ absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, ag
       if (options.eval_every_steps > 0 && result.steps >= next_eval_step) {
         next_eval_step += options.eval_every_steps;
         RETURN_IF_ERROR(evaluate_and_keep_best());
+        if (result.stopped_early) done = true;
       }
     }
     agent.EndEpisode();

@@ -7,12 +7,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "client_cpp/agents/agent.h"
 #include "client_cpp/env.h"
+#include "common/gym_types.h"
 
 namespace gymrpc::train {
 
@@ -33,6 +35,9 @@ struct LoopOptions {
   uint64_t eval_seed = 1'000'000;
   // The final evaluation of the kept policy uses fresh seeds final_eval_seed + k.
   uint64_t final_eval_seed = 2'000'000;
+  // Stop early once a periodic evaluation's mean return reaches this (as Stable-Baselines3's
+  // StopTrainingOnRewardThreshold); mid-episode with a step-counted evaluation.
+  std::optional<double> stop_at_eval_return;
   // Where episodes.csv, eval.csv, policy (the last) and best_policy go; must exist. Empty: no
   // logs, and the best policy is kept in a temporary directory removed at the end.
   std::string out_dir;
@@ -55,13 +60,20 @@ struct TrainingResult {
   // The best periodic evaluation's mean return (when there was one) and its step.
   double best_eval_mean_return = 0.0;
   int64_t best_eval_step = -1;
+  // An evaluation reached LoopOptions::stop_at_eval_return before the budget ran out.
+  bool stopped_early = false;
   // The kept policy on fresh seeds.
   Evaluation final_evaluation;
 };
 
+// Sees every step of an evaluation, for figures beyond the return (a tracking error, a peak
+// acceleration); `episode` counts from 0.
+using EvaluationStepCallback = std::function<void(int episode, const StepResult& step)>;
+
 // Plays `episodes` greedy episodes, episode k reset with first_seed + k.
 absl::StatusOr<Evaluation> Evaluate(client::Env& env, agents::Agent& agent, int episodes,
-                                    uint64_t first_seed);
+                                    uint64_t first_seed,
+                                    const EvaluationStepCallback& on_step = nullptr);
 
 // Trains `agent` on `env`; evaluations run on `eval_env` (a second environment of the same
 // kind, so that evaluating never disturbs the training episode in progress).

@@ -10,6 +10,7 @@
 // only evaluates a saved policy.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -41,6 +42,7 @@ constexpr char kUsage[] =
     "  --seed=N                seeds the agent and the training episodes (0)\n"
     "  --eval_every=N          evaluate every N steps (with --steps) or episodes (0: at the end)\n"
     "  --eval_episodes=N       episodes per evaluation (10)\n"
+    "  --stop_at_eval_return=X stop once an evaluation's mean return reaches X\n"
     "  --out=DIR               where the CSV logs and policies go (created)\n"
     "  --load=FILE             evaluate this saved policy instead of training\n"
     "  --progress=auto|on|off  the live progress line (auto: when stderr is a terminal)\n";
@@ -48,9 +50,9 @@ constexpr char kUsage[] =
 // The tool's own flags; the rest are the agent's.
 const std::set<std::string>& ToolFlags() {
   static const auto* flags = new std::set<std::string>{
-      "server", "env",   "env_kwargs", "max_episode_steps", "agent",
-      "seed",   "steps", "episodes",   "eval_every",        "eval_episodes",
-      "out",    "load",  "progress"};
+      "server", "env",   "env_kwargs", "max_episode_steps",  "agent",
+      "seed",   "steps", "episodes",   "eval_every",         "eval_episodes",
+      "out",    "load",  "progress",   "stop_at_eval_return"};
   return *flags;
 }
 
@@ -160,6 +162,17 @@ absl::Status Run(int argc, char** argv) {
           absl::StrCat("cannot create --out=", options.out_dir, ": ", error.message()));
     }
   }
+  if (const std::string stop = Get(flags, "stop_at_eval_return"); !stop.empty()) {
+    double threshold = 0.0;
+    if (!absl::SimpleAtod(stop, &threshold) || !std::isfinite(threshold)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--stop_at_eval_return=", stop, ": expected a number"));
+    }
+    if (eval_every == 0) {
+      return absl::InvalidArgumentError("--stop_at_eval_return needs --eval_every");
+    }
+    options.stop_at_eval_return = threshold;
+  }
   options.show_progress = progress == "on" || (progress == "auto" && isatty(STDERR_FILENO));
   ASSIGN_OR_RETURN(TrainingResult result, Train(*env, *eval_env, *agent, options));
   std::cerr << "gymrpc-train: " << result.episodes << " episodes, " << result.steps << " steps";
@@ -167,6 +180,7 @@ absl::Status Run(int argc, char** argv) {
     std::cerr << "; best evaluation " << result.best_eval_mean_return << " at step "
               << result.best_eval_step;
   }
+  if (result.stopped_early) std::cerr << "; stopped at the --stop_at_eval_return threshold";
   std::cerr << "\n";
   std::cout << EvalLine(result.final_evaluation) << std::endl;
   return absl::OkStatus();

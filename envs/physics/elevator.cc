@@ -50,7 +50,7 @@ Space ActionSpace(const ElevatorConfig& config) {
   if (!config.torque_levels.empty()) {
     return Space::Discrete(static_cast<int64_t>(config.torque_levels.size()));
   }
-  return Space::Box(-ElevatorEnv::kMaxTorque, ElevatorEnv::kMaxTorque, {1});
+  return Space::Box(-config.action_limit, config.action_limit, {1});
 }
 
 }  // namespace
@@ -245,9 +245,13 @@ std::vector<KwargSpec> ElevatorKwargs(bool discrete) {
       number("pid_ki", defaults.pid.ki, 0.0, 10000.0, "reference PID integral gain, N m per m s"),
       number("pid_kd", defaults.pid.kd, 0.0, 10000.0, "reference PID derivative gain, N m per m/s"),
   };
+  kwargs.push_back(number("action_limit", defaults.action_limit, 0.5, 50.0,
+                          "N m, the action's bound: the torque in mode agent, the correction "
+                          "to the PID's in mode residual (the sum is still clipped to +-50)"));
   if (discrete) {
     kwargs.push_back(number("torque_step", 10.0, 0.5, 50.0,
-                            "N m between torque levels from -50 to 50; must divide 50"));
+                            "N m between torque levels from -action_limit to action_limit; must "
+                            "divide action_limit"));
   }
   return kwargs;
 }
@@ -262,7 +266,7 @@ EnvSpec Spec(bool discrete) {
           "observations [setpoint, position, velocity, acceleration, min torque, max torque, "
           "gear ratio, next setpoint]; ",
           discrete ? "Discrete torque levels from -50 to 50 N m (torque_step 10: 11 levels)"
-                   : "Box(1) motor torque in [-50, 50] N m",
+                   : "Box(1) motor torque in [-50, 50] N m (action_limit)",
           ". Reward -10 |position - setpoint| (optionally minus an acceleration penalty); mode "
           "pid runs the reference PID. Never terminates; 700 steps of 0.1 s."),
       .max_episode_steps = kMaxEpisodeSteps,
@@ -315,19 +319,18 @@ absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, const std::strin
   config.acceleration_penalty = kwargs.GetDouble("acceleration_penalty");
   config.acceleration_limit = kwargs.GetDouble("acceleration_limit");
   config.pid = {kwargs.GetDouble("pid_kp"), kwargs.GetDouble("pid_ki"), kwargs.GetDouble("pid_kd")};
+  config.action_limit = kwargs.GetDouble("action_limit");
   if (discrete) {
     const double step = kwargs.GetDouble("torque_step");
-    const double intervals = ElevatorEnv::kMaxTorque / step;
+    const double intervals = config.action_limit / step;
     const double whole = std::round(intervals);
-    if (std::abs(intervals - whole) > 1e-9 * whole) {
+    if (whole < 1 || std::abs(intervals - whole) > 1e-9 * whole) {
       return absl::InvalidArgumentError(absl::StrCat(
-          id,
-          ": kwarg 'torque_step' must divide 50 (50 / torque_step a whole number, e.g. 10, "
-          "5, 2.5), got ",
-          step));
+          id, ": kwarg 'torque_step' must divide 'action_limit' (", config.action_limit,
+          " N m) into a whole number of steps, e.g. 10, 5 or 2.5 for 50; got ", step));
     }
     const int k = static_cast<int>(whole);
-    for (int i = -k; i <= k; ++i) config.torque_levels.push_back(ElevatorEnv::kMaxTorque * i / k);
+    for (int i = -k; i <= k; ++i) config.torque_levels.push_back(config.action_limit * i / k);
   }
   std::unique_ptr<Env> env = std::make_unique<ElevatorEnv>(std::move(config), render_mode);
   return env;

@@ -27,12 +27,16 @@
 //   (balanced) +-2.899. Bullet reproduces these to 1e-4 (tests/unit/elevator_test.cc).
 //
 // ## Action space
-// Elevator-v0: Box(-50, 50, (1,), float32), the motor torque in N m (positive lifts the car).
-// ElevatorDiscrete-v0: Discrete(2 * 50 / torque_step + 1), action i is the torque
-// -50 + i * torque_step: 11 levels [-50, -40, ..., 50] for the default 10 N m, 21 for 5 N m, as
+// Elevator-v0: Box(-L, L, (1,), float32), the motor torque in N m (positive lifts the car),
+// L = action_limit (50 by default, the motor's limit).
+// ElevatorDiscrete-v0: Discrete(2 * L / torque_step + 1), action i is the torque
+// -L + i * torque_step: 11 levels [-50, -40, ..., 50] for the default 10 N m, 21 for 5 N m, as
 // the thesis' DQN used.
 // In mode "pid" the action is ignored (any valid action will do); in mode "residual" it is
-// added to the PID torque and the sum clipped to [-50, 50].
+// added to the PID torque and the sum clipped to [-50, 50]. A residual agent usually wants a
+// small L: the PID already holds the car within millimetres, and with L = 50 an untrained
+// actor's corrections are as large as the whole command (residual policy learning bounds its
+// corrections the same way).
 //
 // ## Observation space
 // Box(float32, (8,)), the seven inputs of the thesis' interface block and the next setpoint:
@@ -91,7 +95,8 @@
 // - pid_kp (double, 800), pid_ki (double, 1200), pid_kd (double, 120), each in [0, 10000]:
 //   N m per m, per m s and per m/s. kd is kept below M / (100 dt) (142 for the empty car),
 //   above which the sampled derivative term alternates sign every step.
-// - ElevatorDiscrete-v0 only: torque_step (double, 10, in [0.5, 50]); 50 / torque_step must be a
+// - action_limit (double, 50, in [0.5, 50]): L above, N m
+// - ElevatorDiscrete-v0 only: torque_step (double, 10, in [0.5, 50]); L / torque_step must be a
 //   whole number, else InvalidArgument naming torque_step
 // With the defaults the PID mode returns -18.12 on average over seeds 0-9 (from -26.2 to -14.8;
 // it stays within 0.085 m of each floor through every dwell, load changes included): the
@@ -147,6 +152,8 @@ struct ElevatorConfig {
   double acceleration_penalty = 0.0;
   double acceleration_limit = 1.0;
   PidController::Gains pid = {800.0, 1200.0, 120.0};
+  // The action's bound, N m (the torque, or the correction in residual mode).
+  double action_limit = 50.0;
   // Discrete torque levels; empty for the continuous Box action.
   std::vector<double> torque_levels;
 };

@@ -31,6 +31,10 @@ add_test(NAME interop.examples
 set_tests_properties(
   interop.examples
   PROPERTIES ENVIRONMENT
-             "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>;GYMRPC_CPP_EXAMPLE=$<TARGET_FILE:random_agent>;GYMRPC_RENDER_EXAMPLE=$<TARGET_FILE:render_episode>;GYMRPC_PID_EXAMPLE=$<TARGET_FILE:pid_baseline>;GYMRPC_TRAIN=$<TARGET_FILE:gymrpc-train>;GYMRPC_Q_LEARNING_EXAMPLE=$<TARGET_FILE:q_learning_taxi>;GYMRPC_PY_EXAMPLE=${PROJECT_SOURCE_DIR}/examples/random_agent.py"
+             "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>;GYMRPC_CPP_EXAMPLE=$<TARGET_FILE:random_agent>;GYMRPC_RENDER_EXAMPLE=$<TARGET_FILE:render_episode>;GYMRPC_PID_EXAMPLE=$<TARGET_FILE:pid_baseline>;GYMRPC_TRAIN=$<TARGET_FILE:gymrpc-train>;GYMRPC_Q_LEARNING_EXAMPLE=$<TARGET_FILE:q_learning_taxi>;GYMRPC_VALUE_ITERATION_EXAMPLE=$<TARGET_FILE:value_iteration_grid_world>;GYMRPC_DQN_EXAMPLE=$<TARGET_FILE:dqn_cart_pole>;GYMRPC_DDPG_EXAMPLE=$<TARGET_FILE:ddpg_pendulum>;GYMRPC_DDPG_ELEVATOR_EXAMPLE=$<TARGET_FILE:ddpg_elevator>;GYMRPC_PY_EXAMPLE=${PROJECT_SOURCE_DIR}/examples/random_agent.py"
              FIXTURES_REQUIRED gymrpc_python_stubs
-             TIMEOUT 120)
+             TIMEOUT 300)
+
+add_test(NAME interop.plot_learning_curve
+         COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_learning_curve_test.py)
+set_tests_properties(interop.plot_learning_curve PROPERTIES TIMEOUT 120)

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Runs the C++ and the Python random agents end to end against one server.
+"""Runs the examples end to end against one server.
 
 The examples are the first code a user runs, so they are tested as a user
 runs them: as programs, by exit code and output. Run by CTest
 (tests/interop/CMakeLists.txt), which sets GYMRPC_SERVER, GYMRPC_CPP_EXAMPLE
-(build/examples/random_agent), GYMRPC_PY_EXAMPLE (examples/random_agent.py)
-and PYTHONPATH (the generated stubs, which the Python agent inherits).
+(build/examples/random_agent), GYMRPC_PY_EXAMPLE (examples/random_agent.py),
+one variable for each of the other examples and for gymrpc-train, and
+PYTHONPATH (the generated stubs, which the Python agent inherits).
 """
 
 import itertools
@@ -28,6 +29,11 @@ TAXI_FRAME = re.compile(r"^\+-{9}\+\n(?:\|.*\|\n){5}\+-{9}\+$", re.MULTILINE)
 EPISODE_END = re.compile(
     r"^episode ended after \d+ steps \((terminated|truncated)\), "
     r"return -?\d+(\.\d+)?$", re.MULTILINE)
+NUMBER = r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
+# The last line of every training example.
+TRAINED = re.compile(
+    rf"^trained (\d+) episodes \((\d+) steps\); greedy mean return "
+    rf"({NUMBER}) over (\d+) fresh episodes$", re.MULTILINE)
 
 
 class ExamplesTest(unittest.TestCase):
@@ -42,6 +48,10 @@ class ExamplesTest(unittest.TestCase):
         cls.pid_baseline = [path_from_env("GYMRPC_PID_EXAMPLE")]
         cls.train = [path_from_env("GYMRPC_TRAIN")]
         cls.q_learning_taxi = [path_from_env("GYMRPC_Q_LEARNING_EXAMPLE")]
+        cls.value_iteration = [path_from_env("GYMRPC_VALUE_ITERATION_EXAMPLE")]
+        cls.dqn_cart_pole = [path_from_env("GYMRPC_DQN_EXAMPLE")]
+        cls.ddpg_pendulum = [path_from_env("GYMRPC_DDPG_EXAMPLE")]
+        cls.ddpg_elevator = [path_from_env("GYMRPC_DDPG_ELEVATOR_EXAMPLE")]
         # Last, so that nothing can fail after the server starts and leave it
         # running (tearDownClass is skipped when setUpClass fails).
         cls.server = ServerProcess(path_from_env("GYMRPC_SERVER"))
@@ -192,6 +202,105 @@ class ExamplesTest(unittest.TestCase):
             result.stdout,
             r"^trained 300 episodes \(\d+ steps\); greedy mean return "
             r"-?\d+(\.\d+)? over 100 fresh episodes$")
+
+    def test_value_iteration_prints_the_notes_table_and_reaches_the_goal(self):
+        result = self.run_agent(self.value_iteration,
+                                f"--target={self.server.target}")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        # The notes' 3x4 table for gamma 0.9, the wall and the terminal cells
+        # shown as the map's #, G and P.
+        self.assertRegex(
+            result.stdout,
+            r"(?m)^values \(discount 0\.9\):\n"
+            r" +0\.81 +0\.90 +1\.00 +G\n"
+            r" +0\.73 +# +0\.90 +P\n"
+            r" +0\.66 +0\.73 +0\.81 +0\.73\n")
+        # From the start (bottom left), two shortest paths tie; the planner
+        # takes the lower action index, Right (>) before Up (^).
+        self.assertRegex(
+            result.stdout,
+            r"(?m)^greedy policy:\n +> +> +> +G\n +\^ +# +\^ +P\n"
+            r" +> +> +\^ +<\n")
+        self.assertRegex(
+            result.stdout,
+            r"(?m)^greedy episode \(seed 0\): return 1 in 5 steps$")
+
+    def test_value_iteration_values_drop_when_moves_slip(self):
+        result = self.run_agent(self.value_iteration,
+                                f"--target={self.server.target}", "--slip",
+                                f"--seed={SEED}")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        top_row = re.search(
+            r"(?m)^values \(discount 0\.9\):\n +(\S+) +(\S+) +(\S+) +G$",
+            result.stdout)
+        self.assertIsNotNone(top_row, result.stdout)
+        # A slip can only delay the goal or lead into the pit.
+        for value, without_slip in zip(map(float, top_row.groups()),
+                                       (0.81, 0.90, 1.00)):
+            self.assertGreater(value, 0)
+            self.assertLess(value, without_slip)
+        self.assertRegex(
+            result.stdout,
+            rf"(?m)^greedy episode \(seed {SEED}\): "
+            rf"return {NUMBER} in \d+ steps$")
+
+    def assert_trains_for(self, example, steps):
+        """Runs a training example for `steps`, its evaluation period.
+
+        Exactly one periodic evaluation runs, at the last step, so its policy
+        is the one kept. Returns the episodes trained and the final mean.
+        """
+        result = self.run_agent(example, f"--target={self.server.target}",
+                                f"--steps={steps}")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertRegex(
+            result.stdout,
+            rf"(?m)^kept the policy of step {steps} \(greedy mean return "
+            rf"{NUMBER} on the evaluation episodes\)$")
+        trained = TRAINED.search(result.stdout)
+        self.assertIsNotNone(trained, result.stdout)
+        episodes, trained_steps, mean_return, fresh = trained.groups()
+        self.assertEqual(int(trained_steps), steps)
+        self.assertEqual(int(fresh), 10)
+        self.assertGreater(int(episodes), 0)
+        return int(episodes), float(mean_return)
+
+    def test_dqn_cart_pole_trains_for_its_step_budget(self):
+        _, mean_return = self.assert_trains_for(self.dqn_cart_pole, 2500)
+        # CartPole pays 1 a step for at most 500 steps.
+        self.assertGreaterEqual(mean_return, 1)
+        self.assertLessEqual(mean_return, 500)
+
+    def test_ddpg_pendulum_trains_for_its_step_budget(self):
+        episodes, mean_return = self.assert_trains_for(self.ddpg_pendulum,
+                                                       2000)
+        # Every Pendulum episode is truncated at 200 steps, each paying a
+        # reward in [-16.3, 0].
+        self.assertEqual(episodes, 10)
+        self.assertLessEqual(mean_return, 0)
+        self.assertGreaterEqual(mean_return, -16.3 * 200)
+
+    def test_ddpg_elevator_compares_itself_with_the_pid(self):
+        result = self.run_agent(self.ddpg_elevator,
+                                f"--target={self.server.target}",
+                                "--steps=2100", "--compare_episodes=1")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertRegex(result.stdout,
+                         r"(?m)^trained 3 episodes \(2100 steps\); ")
+        errors = {}
+        for name, pattern in (("learned", r"pid \+ ddpg"),
+                              ("pid", "pid alone")):
+            line = re.search(
+                rf"(?m)^{pattern}: mean \|position - setpoint\| ({NUMBER}) "
+                rf"mm, mean return {NUMBER} over 1 episodes$", result.stdout)
+            self.assertIsNotNone(line, result.stdout)
+            errors[name] = float(line.group(1))
+        # The PID alone holds the car within millimetres (2.6 mm on average
+        # over seeds 0-9); a correction of at most 5 N m cannot make that
+        # metres.
+        self.assertGreater(errors["pid"], 0.5)
+        self.assertLess(errors["pid"], 10)
+        self.assertLess(errors["learned"], 100)
 
 
 if __name__ == "__main__":

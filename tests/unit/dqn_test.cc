@@ -300,6 +300,10 @@ TEST(DqnTest, SaveAndLoad) {
   EXPECT_FALSE(other_net->Load(path).ok());
   auto dueling = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}, {"dueling", "true"}});
   EXPECT_TRUE(absl::StrContains(dueling->Load(path).message(), "dueling"));
+  auto scaled =
+      MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}, {"observation_scaling", "bounds"}});
+  status = scaled->Load(path);
+  EXPECT_TRUE(absl::StrContains(status.message(), "observation_scaling")) << status;
   AgentFile ddpg_file;
   ddpg_file.fields = {{"kind", "ddpg"}};
   ASSERT_TRUE(ddpg_file.Save(dir + "/ddpg_agent").ok());

@@ -130,6 +130,15 @@ TEST(ElevatorTest, DiscreteTorqueLevels) {
   absl::Status below = TryMake({{"torque_step", Value(0.1)}}, true).status();
   EXPECT_EQ(below.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(below.message(), HasSubstr("torque_step"));
+  // A smaller action limit: the levels span it, and the step must divide it.
+  auto limited = MakeEnv({{"torque_step", Value(1.0)}, {"action_limit", Value(5.0)}}, true);
+  EXPECT_EQ(limited->action_space(), Space::Discrete(11));
+  ResetOrDie(*limited, 0);
+  EXPECT_EQ(StepOrDie(*limited, Tensor::Scalar(int64_t{0})).info.at("torque").number_value(), -5);
+  absl::Status indivisible =
+      TryMake({{"torque_step", Value(2.0)}, {"action_limit", Value(5.0)}}, true).status();
+  EXPECT_EQ(indivisible.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(indivisible.message(), HasSubstr("action_limit"));
   // The continuous environment has no torque_step.
   EXPECT_THAT(TryMake({{"torque_step", Value(10.0)}}).status().message(),
               HasSubstr("unknown kwarg 'torque_step'"));
@@ -310,6 +319,12 @@ TEST(ElevatorTest, PidAndResidualModes) {
                    std::clamp(r.info.at("pid_torque").number_value() + 10.0, -50.0, 50.0));
   const StepResult clipped = StepOrDie(*residual, Torque(50));
   EXPECT_LE(clipped.info.at("torque").number_value(), 50.0);
+
+  // action_limit bounds the correction (and, in agent mode, the torque).
+  auto small = MakeEnv({{"mode", Value("residual")}, {"action_limit", Value(5.0)}});
+  EXPECT_EQ(small->action_space(), Space::Box(-5, 5, {1}));
+  EXPECT_EQ(TryMake({{"action_limit", Value(60.0)}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ElevatorTest, RewardWithAndWithoutTheAccelerationPenalty) {

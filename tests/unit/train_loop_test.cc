@@ -149,6 +149,38 @@ TEST(TrainLoopTest, TheBestEvaluatedPolicyIsKeptAndLogged) {
   EXPECT_TRUE(std::filesystem::exists(out + "/best_policy"));
 }
 
+TEST(TrainLoopTest, TrainingStopsOnceAnEvaluationReachesTheThreshold) {
+  Corridor env(100, 1000);  // Training episodes never end within the budget...
+  Corridor eval_env(3, 5);  // ...but every evaluation returns 1.
+  FadingAgent agent(1000);
+  for (double threshold : {1.0, 1.5}) {
+    absl::StatusOr<TrainingResult> result = Train(env, eval_env, agent,
+                                                  {.max_steps = 100,
+                                                   .eval_every_steps = 10,
+                                                   .eval_episodes = 1,
+                                                   .stop_at_eval_return = threshold});
+    ASSERT_TRUE(result.ok()) << result.status();
+    const bool reached = threshold <= 1.0;
+    EXPECT_EQ(result->stopped_early, reached);
+    // Stopped mid-episode at the first evaluation, or the whole budget.
+    EXPECT_EQ(result->steps, reached ? 10 : 100);
+  }
+}
+
+TEST(TrainLoopTest, EvaluationShowsEveryStepToTheCallback) {
+  Corridor env(4, 10);
+  FadingAgent agent(1000);
+  std::vector<std::pair<int, int64_t>> seen;  // (episode, position after the step)
+  absl::StatusOr<Evaluation> evaluation =
+      Evaluate(env, agent, 2, /*first_seed=*/0, [&](int episode, const StepResult& step) {
+        seen.emplace_back(episode, step.observation.AsInt64(0));
+      });
+  ASSERT_TRUE(evaluation.ok()) << evaluation.status();
+  // Seed 0 starts at cell 0 (three steps to the end), seed 1 at cell 1 (two).
+  EXPECT_EQ(seen, (std::vector<std::pair<int, int64_t>>{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}}));
+  EXPECT_EQ(evaluation->lengths, (std::vector<int64_t>{3, 2}));
+}
+
 TEST(TrainLoopTest, ABudgetIsRequired) {
   Corridor env(4, 10);
   FadingAgent agent(1);
