@@ -3,8 +3,11 @@ add_library(gymrpc_common
   rng.cc
   space.cc
   tensor.cc
+  tensor_value.cc
+  thread_pool.cc
   value.cc
 )
 target_include_directories(gymrpc_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gymrpc_common PUBLIC absl::status absl::statusor absl::strings)
+target_link_libraries(gymrpc_common PUBLIC absl::status absl::statusor absl::strings
+                                            absl::function_ref Threads::Threads)
 gymrpc_set_warnings(gymrpc_common)

@@ -30,6 +30,26 @@ struct StepResult {
   Struct info;
 };
 
+// How a vector environment restarts a copy whose episode ended (gymnasium.vector.AutoresetMode;
+// the semantics are in envs/vector_env.h).
+enum class AutoresetMode { kNextStep, kSameStep, kDisabled };
+
+// A vector environment's reset(): the N copies' observations stacked into one tensor of shape
+// (N, *single shape), and one info per copy (empty for a copy a reset mask left out).
+struct VectorResetResult {
+  Tensor observations;
+  std::vector<Struct> infos;
+};
+
+// A vector environment's step(): per copy, what StepResult holds for one environment.
+struct VectorStepResult {
+  Tensor observations;  // (N, *single shape)
+  std::vector<double> rewards;
+  std::vector<bool> terminated;
+  std::vector<bool> truncated;
+  std::vector<Struct> infos;
+};
+
 // render(): text for "ansi", an (H, W, 3) uint8 image for "rgb_array".
 using RenderFrame = std::variant<std::string, Tensor>;
 

@@ -183,6 +183,37 @@ std::string Space::ToString() const {
   return "unknown space";
 }
 
+absl::StatusOr<Space> BatchSpace(const Space& space, int64_t n) {
+  if (n < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cannot batch ", n, " elements of ", space.ToString(), ": need n >= 1"));
+  }
+  const auto count = static_cast<size_t>(n);
+  switch (space.kind()) {
+    case Space::Kind::kDiscrete:
+      return Space::MultiDiscrete(std::vector<int64_t>(count, space.n()),
+                                  std::vector<int64_t>(count, space.start()));
+    case Space::Kind::kBox: {
+      std::vector<double> low;
+      std::vector<double> high;
+      low.reserve(count * space.low().size());
+      high.reserve(count * space.high().size());
+      for (size_t i = 0; i < count; ++i) {
+        low.insert(low.end(), space.low().begin(), space.low().end());
+        high.insert(high.end(), space.high().begin(), space.high().end());
+      }
+      std::vector<int64_t> shape = {n};
+      shape.insert(shape.end(), space.shape().begin(), space.shape().end());
+      return Space::Box(std::move(low), std::move(high), std::move(shape), space.dtype());
+    }
+    case Space::Kind::kMultiDiscrete:
+      break;
+  }
+  return absl::UnimplementedError(absl::StrCat(
+      "cannot batch ", space.ToString(),
+      ": Gymnasium batches a MultiDiscrete into an integer Box, which gymrpc does not have"));
+}
+
 bool operator==(const Space& a, const Space& b) {
   return a.kind_ == b.kind_ && a.n_ == b.n_ && a.start_ == b.start_ && a.low_ == b.low_ &&
          a.high_ == b.high_ && a.shape_ == b.shape_ && a.dtype_ == b.dtype_ && a.nvec_ == b.nvec_ &&

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "common/rng.h"
 #include "common/tensor.h"
@@ -71,6 +72,13 @@ class Space {
   std::vector<int64_t> nvec_;
   std::vector<int64_t> starts_;
 };
+
+// The space of n stacked elements of `space`, as gymnasium.vector.utils.batch_space makes it
+// for a vector environment's batched spaces: Box(low, high, shape) gives the Box of shape
+// (n, *shape) with the bounds repeated; Discrete(k, start) gives MultiDiscrete of n times k
+// (and start). Gymnasium batches a MultiDiscrete into an integer Box, which Space does not
+// have: Unimplemented. InvalidArgument for n < 1.
+absl::StatusOr<Space> BatchSpace(const Space& space, int64_t n);
 
 }  // namespace gymrpc
 

@@ -9,6 +9,7 @@ add_library(gymrpc_envs
   toy_text/grid_world.cc
   toy_text/register_toy_text.cc
   toy_text/taxi.cc
+  vector_env.cc
 )
 target_link_libraries(gymrpc_envs PUBLIC gymrpc_common)
 gymrpc_set_warnings(gymrpc_envs)

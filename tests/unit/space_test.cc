@@ -104,5 +104,32 @@ TEST(MultiDiscreteSpaceTest, ChecksEachElement) {
   for (int i = 0; i < 100; ++i) EXPECT_TRUE(space.Contains(space.Sample(rng)));
 }
 
+TEST(BatchSpaceTest, DiscreteBatchesIntoMultiDiscreteKeepingTheStart) {
+  const absl::StatusOr<Space> batched = BatchSpace(Space::Discrete(6, -1), 3);
+  ASSERT_TRUE(batched.ok()) << batched.status();
+  EXPECT_EQ(*batched, Space::MultiDiscrete({6, 6, 6}, {-1, -1, -1}));
+  EXPECT_TRUE(batched->Contains(Tensor::Vector(std::vector<int64_t>{-1, 4, 0})));
+  EXPECT_FALSE(batched->Contains(Tensor::Vector(std::vector<int64_t>{-1, 5, 0})));
+}
+
+TEST(BatchSpaceTest, BoxGetsALeadingDimensionWithTheBoundsRepeated) {
+  const Space single = Space::Box({-1.0, 0.0}, {1.0, 0.1}, {2}, DType::kFloat32);
+  const absl::StatusOr<Space> batched = BatchSpace(single, 3);
+  ASSERT_TRUE(batched.ok()) << batched.status();
+  EXPECT_EQ(batched->shape(), (std::vector<int64_t>{3, 2}));
+  EXPECT_EQ(batched->dtype(), DType::kFloat32);
+  EXPECT_EQ(batched->low(), (std::vector<double>{-1, 0, -1, 0, -1, 0}));
+  // The float32-rounded bound, repeated exactly.
+  EXPECT_EQ(batched->high()[5], single.high()[1]);
+  EXPECT_TRUE(batched->Contains(Tensor(DType::kFloat32, {3, 2}, std::vector<float>(6, 0.05f))));
+  EXPECT_FALSE(batched->Contains(Tensor(DType::kFloat32, {2, 3}, std::vector<float>(6, 0.05f))));
+}
+
+TEST(BatchSpaceTest, RefusesMultiDiscreteAndEmptyBatches) {
+  EXPECT_EQ(BatchSpace(Space::MultiDiscrete({3, 2}), 2).status().code(),
+            absl::StatusCode::kUnimplemented);
+  EXPECT_EQ(BatchSpace(Space::Discrete(2), 0).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace gymrpc
