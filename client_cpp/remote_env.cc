@@ -67,50 +67,94 @@ absl::Status RemoteEnv::CheckOpen() const {
   return absl::OkStatus();
 }
 
+absl::Status RemoteEnv::SessionCall(v1::SessionRequest& request, v1::SessionResponse* response) {
+  if (session_ == nullptr || session_->broken()) {
+    session_ = std::make_unique<SessionStream>(*stub_);
+    session_bound_ = false;
+  }
+  // The stream is bound by its first request; later ones need not repeat the handle.
+  if (!session_bound_) {
+    if (request.has_reset()) request.mutable_reset()->set_handle(handle_);
+    if (request.has_step()) request.mutable_step()->set_handle(handle_);
+    if (request.has_render()) request.mutable_render()->set_handle(handle_);
+  }
+  const absl::Status status = session_->Call(request, response, options_.timeout);
+  session_bound_ = !session_->broken();
+  return status;
+}
+
 absl::StatusOr<ResetResult> RemoteEnv::Reset(std::optional<uint64_t> seed, const Struct& options) {
   RETURN_IF_ERROR(CheckOpen());
   v1::ResetRequest request;
-  request.set_handle(handle_);
   if (seed) request.set_seed(*seed);
   wire::StructToProto(options, request.mutable_options());
-  v1::ResetResponse response;
-  RETURN_IF_ERROR(wire::FromGrpcStatus(
-      stub_->Reset(ContextWithTimeout(options_.timeout).get(), request, &response)));
+  v1::ResetResponse unary_response;
+  v1::SessionResponse session_response;
+  const v1::ResetResponse* response = &unary_response;
+  if (options_.streaming) {
+    v1::SessionRequest session_request;
+    *session_request.mutable_reset() = std::move(request);
+    RETURN_IF_ERROR(SessionCall(session_request, &session_response));
+    response = &session_response.reset();
+  } else {
+    request.set_handle(handle_);
+    RETURN_IF_ERROR(wire::FromGrpcStatus(
+        stub_->Reset(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
+  }
   ASSIGN_OR_RETURN(Tensor observation,
-                   wire::TensorFromProto(response.observation(), "observation"));
-  return ResetResult{std::move(observation), wire::StructFromProto(response.info())};
+                   wire::TensorFromProto(response->observation(), "observation"));
+  return ResetResult{std::move(observation), wire::StructFromProto(response->info())};
 }
 
 absl::StatusOr<StepResult> RemoteEnv::Step(const Tensor& action) {
   RETURN_IF_ERROR(CheckOpen());
-  v1::StepRequest request;
-  request.set_handle(handle_);
-  wire::TensorToProto(action, request.mutable_action());
-  v1::StepResponse response;
-  RETURN_IF_ERROR(wire::FromGrpcStatus(
-      stub_->Step(ContextWithTimeout(options_.timeout).get(), request, &response)));
+  v1::StepResponse unary_response;
+  v1::SessionResponse session_response;
+  const v1::StepResponse* response = &unary_response;
+  if (options_.streaming) {
+    v1::SessionRequest session_request;
+    wire::TensorToProto(action, session_request.mutable_step()->mutable_action());
+    RETURN_IF_ERROR(SessionCall(session_request, &session_response));
+    response = &session_response.step();
+  } else {
+    v1::StepRequest request;
+    request.set_handle(handle_);
+    wire::TensorToProto(action, request.mutable_action());
+    RETURN_IF_ERROR(wire::FromGrpcStatus(
+        stub_->Step(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
+  }
   ASSIGN_OR_RETURN(Tensor observation,
-                   wire::TensorFromProto(response.observation(), "observation"));
-  return StepResult{std::move(observation), response.reward(), response.terminated(),
-                    response.truncated(), wire::StructFromProto(response.info())};
+                   wire::TensorFromProto(response->observation(), "observation"));
+  return StepResult{std::move(observation), response->reward(), response->terminated(),
+                    response->truncated(), wire::StructFromProto(response->info())};
 }
 
 absl::StatusOr<RenderFrame> RemoteEnv::Render() {
   RETURN_IF_ERROR(CheckOpen());
-  v1::RenderRequest request;
-  request.set_handle(handle_);
-  v1::RenderResponse response;
-  RETURN_IF_ERROR(wire::FromGrpcStatus(
-      stub_->Render(ContextWithTimeout(options_.timeout).get(), request, &response)));
-  if (response.has_rgb_array()) {
-    ASSIGN_OR_RETURN(Tensor image, wire::TensorFromProto(response.rgb_array(), "rgb_array"));
+  v1::RenderResponse unary_response;
+  v1::SessionResponse session_response;
+  v1::RenderResponse* response = &unary_response;
+  if (options_.streaming) {
+    v1::SessionRequest session_request;
+    session_request.mutable_render();
+    RETURN_IF_ERROR(SessionCall(session_request, &session_response));
+    response = session_response.mutable_render();
+  } else {
+    v1::RenderRequest request;
+    request.set_handle(handle_);
+    RETURN_IF_ERROR(wire::FromGrpcStatus(
+        stub_->Render(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
+  }
+  if (response->has_rgb_array()) {
+    ASSIGN_OR_RETURN(Tensor image, wire::TensorFromProto(response->rgb_array(), "rgb_array"));
     return RenderFrame(std::move(image));
   }
-  return RenderFrame(std::move(*response.mutable_ansi()));
+  return RenderFrame(std::move(*response->mutable_ansi()));
 }
 
 absl::Status RemoteEnv::Close() {
   if (closed_) return absl::OkStatus();
+  session_.reset();  // Ends the stream before the environment goes.
   v1::CloseRequest request;
   request.set_handle(handle_);
   v1::CloseResponse response;

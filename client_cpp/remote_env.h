@@ -1,5 +1,6 @@
 // RemoteEnv: an environment that lives in a gymrpc-server, with the Gym API. Every call has a
-// deadline; errors are absl::Status values carrying the server's gRPC code and message.
+// deadline; errors are absl::Status values carrying the server's gRPC code and message. Calls
+// are unary RPCs, or with MakeOptions::streaming ride on one Session stream.
 //
 //   auto env = gymrpc::client::RemoteEnv::Make("127.0.0.1:50051", "Taxi-v3", {},
 //                                              {.render_mode = "ansi"});
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "client_cpp/env.h"
+#include "client_cpp/session_stream.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
 
 namespace gymrpc::client {
@@ -29,6 +31,10 @@ struct MakeOptions {
   std::optional<int> max_episode_steps;
   // The deadline of each call, from when it starts.
   std::chrono::milliseconds timeout{10'000};
+  // Reset, Step and Render travel on one Session stream (session_stream.h) instead of a unary
+  // call each: the same answers and errors, without a round of call setup per step. A stream
+  // that ends or misses a deadline fails that call; the next call opens a new stream.
+  bool streaming = false;
 };
 
 class RemoteEnv final : public Env {
@@ -75,6 +81,8 @@ class RemoteEnv final : public Env {
             v1::EnvSpec spec, Space observation_space, Space action_space);
 
   absl::Status CheckOpen() const;
+  // Sends `request` on the session stream (opening one when there is none or it broke).
+  absl::Status SessionCall(v1::SessionRequest& request, v1::SessionResponse* response);
 
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::EnvService::Stub> stub_;
@@ -84,6 +92,8 @@ class RemoteEnv final : public Env {
   Space observation_space_;
   Space action_space_;
   bool closed_ = false;
+  std::unique_ptr<SessionStream> session_;  // with MakeOptions::streaming, once used
+  bool session_bound_ = false;              // the stream knows the handle
 };
 
 // The specs of every environment the server offers (for their default kwargs).

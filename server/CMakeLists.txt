@@ -1,7 +1,9 @@
 # The daemon: a library with the service (also used by the tests), and the executable.
 add_library(gymrpc_server_lib
+  call_tracker.cc
   env_handlers.cc
   env_service.cc
+  session_reactor.cc
   session_store.cc
 )
 target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_physics gymrpc_wire gymrpc_proto glog::glog)

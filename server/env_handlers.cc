@@ -93,7 +93,12 @@ absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse*
 }
 
 absl::Status EnvHandlers::Reset(const v1::ResetRequest& request, v1::ResetResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  return ResetHandle(request.handle(), request, response);
+}
+
+absl::Status EnvHandlers::ResetHandle(const std::string& handle, const v1::ResetRequest& request,
+                                      v1::ResetResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
   const Struct options = wire::StructFromProto(request.options());
   const std::optional<uint64_t> seed =
       request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
@@ -105,7 +110,12 @@ absl::Status EnvHandlers::Reset(const v1::ResetRequest& request, v1::ResetRespon
 }
 
 absl::Status EnvHandlers::Step(const v1::StepRequest& request, v1::StepResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  return StepHandle(request.handle(), request, response);
+}
+
+absl::Status EnvHandlers::StepHandle(const std::string& handle, const v1::StepRequest& request,
+                                     v1::StepResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
   if (!request.has_action()) {
     return absl::InvalidArgumentError("action is missing: set StepRequest.action to a tensor");
   }
@@ -121,7 +131,11 @@ absl::Status EnvHandlers::Step(const v1::StepRequest& request, v1::StepResponse*
 }
 
 absl::Status EnvHandlers::Render(const v1::RenderRequest& request, v1::RenderResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  return RenderHandle(request.handle(), response);
+}
+
+absl::Status EnvHandlers::RenderHandle(const std::string& handle, v1::RenderResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(RenderFrame frame, session->env->Render());
   if (auto* text = std::get_if<std::string>(&frame)) {
@@ -153,6 +167,53 @@ absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest
                      "only discrete environments publish one"));
   }
   wire::TransitionModelToProto(*model, response);
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::SessionRequest(const v1::SessionRequest& request,
+                                         std::string* bound_handle, v1::SessionResponse* response) {
+  const std::string* named = nullptr;
+  switch (request.request_case()) {
+    case v1::SessionRequest::kReset:
+      named = &request.reset().handle();
+      break;
+    case v1::SessionRequest::kStep:
+      named = &request.step().handle();
+      break;
+    case v1::SessionRequest::kRender:
+      named = &request.render().handle();
+      break;
+    case v1::SessionRequest::REQUEST_NOT_SET:
+      break;
+  }
+  if (bound_handle->empty()) {
+    if (named == nullptr || named->empty()) {
+      return absl::InvalidArgumentError(
+          "the first request of a session names its environment: set the handle that Make "
+          "returned in its reset, step or render request");
+    }
+    *bound_handle = *named;
+  }
+  absl::Status status;
+  if (named == nullptr) {
+    status = absl::InvalidArgumentError("empty session request: set one of reset, step or render");
+  } else if (!named->empty() && *named != *bound_handle) {
+    status = absl::InvalidArgumentError(
+        absl::StrCat("this session is bound to handle ", *bound_handle, "; a request for handle ",
+                     *named, " needs a session (or unary calls) of its own"));
+  } else if (request.has_reset()) {
+    status = ResetHandle(*bound_handle, request.reset(), response->mutable_reset());
+  } else if (request.has_step()) {
+    status = StepHandle(*bound_handle, request.step(), response->mutable_step());
+  } else {
+    status = RenderHandle(*bound_handle, response->mutable_render());
+  }
+  if (!status.ok()) {
+    response->Clear();
+    v1::SessionError* error = response->mutable_error();
+    error->set_code(static_cast<int>(status.code()));
+    error->set_message(std::string(status.message()));
+  }
   return absl::OkStatus();
 }
 

@@ -4,6 +4,8 @@
 #ifndef GYMRPC_SERVER_ENV_HANDLERS_H_
 #define GYMRPC_SERVER_ENV_HANDLERS_H_
 
+#include <string>
+
 #include "absl/status/status.h"
 #include "envs/registry.h"
 #include "gymrpc/v1/env_service.pb.h"
@@ -25,7 +27,20 @@ class EnvHandlers {
   absl::Status GetTransitionModel(const v1::GetTransitionModelRequest& request,
                                   v1::GetTransitionModelResponse* response);
 
+  // One request of a Session stream. `bound_handle` is the stream's handle, empty until its
+  // first request names one. A refused request becomes response->error (and OK is returned:
+  // the stream goes on); non-OK only when the stream cannot go on (its first request names no
+  // handle).
+  absl::Status SessionRequest(const v1::SessionRequest& request, std::string* bound_handle,
+                              v1::SessionResponse* response);
+
  private:
+  absl::Status ResetHandle(const std::string& handle, const v1::ResetRequest& request,
+                           v1::ResetResponse* response);
+  absl::Status StepHandle(const std::string& handle, const v1::StepRequest& request,
+                          v1::StepResponse* response);
+  absl::Status RenderHandle(const std::string& handle, v1::RenderResponse* response);
+
   const envs::Registry& registry_;
   SessionStore& sessions_;
   v1::ListEnvsResponse listing_;

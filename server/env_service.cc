@@ -1,30 +1,19 @@
 #include "server/env_service.h"
 
-#include <thread>
-
+#include "server/session_reactor.h"
 #include "wire/convert.h"
 
 namespace gymrpc::server {
 template <typename Handler>
 grpc::ServerUnaryReactor* EnvService::Serve(grpc::CallbackServerContext* context, Handler handler) {
-  // Counted before the draining check, so WaitForCallsInFlight cannot miss a call that passed it.
-  ++calls_in_flight_;
-  const absl::Status status = draining_ ? absl::UnavailableError(
-                                              "gymrpc-server is shutting down; retry on another "
-                                              "server or once it is back")
-                                        : handler();
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(wire::ToGrpcStatus(status));
-  --calls_in_flight_;
-  return reactor;
-}
-
-bool EnvService::WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
-  while (calls_in_flight_ > 0) {
-    if (std::chrono::system_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (!tracker_.Begin()) {
+    reactor->Finish(CallTracker::Unavailable());
+    return reactor;
   }
-  return true;
+  reactor->Finish(wire::ToGrpcStatus(handler()));
+  tracker_.End();
+  return reactor;
 }
 
 grpc::ServerUnaryReactor* EnvService::ListEnvs(grpc::CallbackServerContext* context,
@@ -67,6 +56,11 @@ grpc::ServerUnaryReactor* EnvService::GetTransitionModel(
     grpc::CallbackServerContext* context, const v1::GetTransitionModelRequest* request,
     v1::GetTransitionModelResponse* response) {
   return Serve(context, [&] { return handlers_.GetTransitionModel(*request, response); });
+}
+
+grpc::ServerBidiReactor<v1::SessionRequest, v1::SessionResponse>* EnvService::Session(
+    grpc::CallbackServerContext*) {
+  return new SessionReactor(handlers_, tracker_);
 }
 
 }  // namespace gymrpc::server

@@ -1,20 +1,20 @@
-// EnvService: the gRPC callback-API service. Each RPC runs its handler inline on the gRPC
-// thread that received it (environment steps take microseconds, and per-environment locks are
-// held only for one step) and finishes the call with the handler's status.
+// EnvService: the gRPC callback-API service. Each unary RPC runs its handler inline on the
+// gRPC thread that received it (environment steps take microseconds, and per-environment locks
+// are held only for one step) and finishes the call with the handler's status; each Session
+// stream is served by a SessionReactor.
 //
-// Draining: gRPC's own Shutdown cancels calls that arrive while it runs (CANCELLED, which a
-// client cannot tell from its own cancellation). So the server first drains: from
-// StartDraining() on, new calls get UNAVAILABLE, which clients know to retry elsewhere, while
-// the calls in flight finish; only then does it shut gRPC down.
+// Draining (call_tracker.h): from StartDraining() on, new calls get UNAVAILABLE, which clients
+// know to retry elsewhere, while the calls in flight finish; only then does the server shut
+// gRPC down.
 #ifndef GYMRPC_SERVER_ENV_SERVICE_H_
 #define GYMRPC_SERVER_ENV_SERVICE_H_
 
 #include <grpcpp/grpcpp.h>
 
-#include <atomic>
 #include <chrono>
 
 #include "gymrpc/v1/env_service.grpc.pb.h"
+#include "server/call_tracker.h"
 #include "server/env_handlers.h"
 
 namespace gymrpc::server {
@@ -24,9 +24,11 @@ class EnvService final : public v1::EnvService::CallbackService {
   explicit EnvService(EnvHandlers& handlers) : handlers_(handlers) {}
 
   // New calls get UNAVAILABLE from now on.
-  void StartDraining() { draining_ = true; }
+  void StartDraining() { tracker_.StartDraining(); }
   // Waits until no call is in flight or `deadline` passes; true when none is.
-  bool WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const;
+  bool WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
+    return tracker_.WaitForCallsInFlight(deadline);
+  }
 
   grpc::ServerUnaryReactor* ListEnvs(grpc::CallbackServerContext* context,
                                      const v1::ListEnvsRequest* request,
@@ -49,6 +51,8 @@ class EnvService final : public v1::EnvService::CallbackService {
   grpc::ServerUnaryReactor* GetTransitionModel(grpc::CallbackServerContext* context,
                                                const v1::GetTransitionModelRequest* request,
                                                v1::GetTransitionModelResponse* response) override;
+  grpc::ServerBidiReactor<v1::SessionRequest, v1::SessionResponse>* Session(
+      grpc::CallbackServerContext* context) override;
 
  private:
   // Runs `handler` (unless draining) and finishes the call with its status.
@@ -56,8 +60,7 @@ class EnvService final : public v1::EnvService::CallbackService {
   grpc::ServerUnaryReactor* Serve(grpc::CallbackServerContext* context, Handler handler);
 
   EnvHandlers& handlers_;
-  std::atomic<bool> draining_ = false;
-  std::atomic<int> calls_in_flight_ = 0;
+  CallTracker tracker_;
 };
 
 }  // namespace gymrpc::server

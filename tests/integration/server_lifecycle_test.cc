@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "client_cpp/remote_env.h"
+#include "client_cpp/session_stream.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/integration/server_process.h"
@@ -75,11 +76,15 @@ TEST(ServerLifecycleTest, IdleEnvironmentsAreClosedAfterTheTimeoutNotBefore) {
   EXPECT_THAT(std::string(reset.status().message()), HasSubstr("without a call"));
 }
 
-TEST(ServerLifecycleTest, SigtermDrainsAndExitsZero) {
+// Unary calls and Session streams alike: a call in flight finishes, later ones get UNAVAILABLE.
+class SigtermTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SigtermTest, SigtermDrainsAndExitsZero) {
   std::unique_ptr<testing::ServerProcess> server = StartOrDie();
   ASSERT_NE(server, nullptr);
   std::shared_ptr<grpc::Channel> channel = ChannelTo(*server);
-  std::unique_ptr<RemoteEnv> env = *RemoteEnv::Make(channel, "Taxi-v3");
+  std::unique_ptr<RemoteEnv> env =
+      *RemoteEnv::Make(channel, "Taxi-v3", {}, {.streaming = GetParam()});
   ASSERT_TRUE(env->Reset(0).ok());
   std::atomic<bool> stop = false;
   std::atomic<int> ok_steps = 0;
@@ -104,6 +109,31 @@ TEST(ServerLifecycleTest, SigtermDrainsAndExitsZero) {
   stepper.join();
   EXPECT_EQ(unexpected, 0) << unexpected_error;
   EXPECT_EQ(env->Step(int64_t{1}).status().code(), absl::StatusCode::kUnavailable);
+}
+
+INSTANTIATE_TEST_SUITE_P(UnaryAndStreaming, SigtermTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& param) {
+                           return param.param ? "Streaming" : "Unary";
+                         });
+
+TEST(ServerLifecycleTest, AnIdleSessionStreamIsEndedByTheDrain) {
+  // Without the drain ending it, an idle stream would last until the shutdown grace ran out
+  // and then end CANCELLED.
+  std::unique_ptr<testing::ServerProcess> server =
+      StartOrDie({"--drain_seconds=0", "--shutdown_grace_seconds=60"});
+  ASSERT_NE(server, nullptr);
+  std::shared_ptr<grpc::Channel> channel = ChannelTo(*server);
+  std::unique_ptr<RemoteEnv> env = *RemoteEnv::Make(channel, "Taxi-v3");
+  auto stub = v1::EnvService::NewStub(channel);
+  SessionStream stream(*stub);
+  v1::SessionRequest reset;
+  reset.mutable_reset()->set_handle(env->handle());
+  v1::SessionResponse response;
+  ASSERT_TRUE(stream.Call(reset, &response, std::chrono::seconds(10)).ok());
+  EXPECT_EQ(server->Stop(), 0);
+  const absl::Status after = stream.Call(reset, &response, std::chrono::seconds(10));
+  EXPECT_EQ(after.code(), absl::StatusCode::kUnavailable) << after;
+  EXPECT_THAT(after.message(), ::testing::HasSubstr("shutting down"));
 }
 
 TEST(ServerLifecycleTest, BadFlagsAndBusyPortsFailToStart) {
