@@ -1,0 +1,48 @@
+#include "bench/figure.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace gymrpc::bench {
+namespace {
+
+double Ratio(double value, double baseline) { return baseline == 0.0 ? 0.0 : value / baseline; }
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      absl::StrAppend(&out, "\\", std::string(1, c));
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      absl::StrAppend(&out,
+                      absl::StrFormat("\\u%04x", static_cast<int>(static_cast<unsigned char>(c))));
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out + "\"";
+}
+
+// Three decimals: nanoseconds for times in microseconds; JSON has no NaN or infinity, and none
+// can arise here (ratios guard against a zero baseline).
+std::string JsonNumber(double value) { return absl::StrFormat("%.3f", value); }
+
+}  // namespace
+
+double RatioP50(const Figure& figure) { return Ratio(figure.value.p50, figure.baseline_value.p50); }
+
+double RatioP99(const Figure& figure) { return Ratio(figure.value.p99, figure.baseline_value.p99); }
+
+std::string FigureToJson(const Figure& figure) {
+  return absl::StrCat(
+      "{\"name\": ", JsonString(figure.name), ", \"unit\": ", JsonString(figure.unit),
+      ", \"p50\": ", JsonNumber(figure.value.p50), ", \"p99\": ", JsonNumber(figure.value.p99),
+      ", \"baseline_p50\": ", JsonNumber(figure.baseline_value.p50),
+      ", \"baseline_p99\": ", JsonNumber(figure.baseline_value.p99),
+      ", \"ratio_p50\": ", JsonNumber(RatioP50(figure)),
+      ", \"ratio_p99\": ", JsonNumber(RatioP99(figure)), ", \"samples\": ", figure.samples,
+      ", \"baseline\": ", JsonString(figure.baseline), ", \"target_ratio_p50\": ",
+      figure.target_ratio_p50 ? JsonNumber(*figure.target_ratio_p50) : "null", "}");
+}
+
+}  // namespace gymrpc::bench

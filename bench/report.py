@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""The benchmark suite's report: reads the figures (JSON lines, bench/figure.h's schema) and
+env_step_bench's Google Benchmark JSON, prints one Markdown table and writes the same as JSON.
+
+    report.py --figures wire.jsonl --env-step env_step.json --out bench/results.json
+
+scripts/bench runs it; smoke_test.py reuses parse_figures to check a bench's output.
+"""
+
+import argparse
+import datetime
+import json
+import os
+import sys
+
+# Every figure line has these; bench/figure.h documents them.
+FIGURE_KEYS = ("name", "unit", "p50", "p99", "baseline_p50", "baseline_p99", "ratio_p50",
+               "ratio_p99", "samples")
+NUMBER_KEYS = FIGURE_KEYS[2:]
+
+
+def parse_figures(text):
+    """The figures of a bench's stdout, one JSON object a line; ValueError on a bad line."""
+    figures = []
+    for number, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            figure = json.loads(line)
+        except json.JSONDecodeError as error:
+            raise ValueError(f"line {number} is not JSON ({error}): {line!r}") from None
+        if not isinstance(figure, dict):
+            raise ValueError(f"line {number} is not a JSON object: {line!r}")
+        missing = [key for key in FIGURE_KEYS if key not in figure]
+        if missing:
+            raise ValueError(f"line {number} lacks {', '.join(missing)}: {line!r}")
+        for key in NUMBER_KEYS:
+            if not isinstance(figure[key], (int, float)) or isinstance(figure[key], bool):
+                raise ValueError(f"line {number}: {key} is not a number: {line!r}")
+        figures.append(figure)
+    return figures
+
+
+def parse_env_step(text):
+    """env_step_bench's BM_Step results as {name, unit: us, cpu_time, real_time, iterations}."""
+    to_us = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+    steps = []
+    for run in json.loads(text)["benchmarks"]:
+        if not run["name"].startswith("BM_Step/") or run.get("error_occurred"):
+            continue
+        if run.get("run_type", "iteration") != "iteration":
+            continue
+        scale = to_us[run["time_unit"]]
+        steps.append({
+            "name": "env_step/" + run["name"][len("BM_Step/"):],
+            "unit": "us",
+            "cpu_time": run["cpu_time"] * scale,
+            "real_time": run["real_time"] * scale,
+            "iterations": run["iterations"],
+        })
+    return steps
+
+
+def machine():
+    cores = os.cpu_count()
+    name = "unknown OS"
+    try:
+        with open("/etc/os-release") as release:
+            for line in release:
+                if line.startswith("PRETTY_NAME="):
+                    name = line.split("=", 1)[1].strip().strip('"')
+    except OSError:
+        pass
+    return f"{cores} cores, {name}"
+
+
+def show(value, unit):
+    unit = {"us": "µs"}.get(unit, unit)
+    digits = 3 if abs(value) < 1 else 2 if abs(value) < 10 else 1 if abs(value) < 100 else 0
+    return f"{value:.{digits}f} {unit}"
+
+
+def markdown(report):
+    lines = [
+        f"{report['date']}, {report['machine']}, load average {report['load_average']}",
+        "",
+        "| figure | value | baseline | ratio | target |",
+        "|---|---|---|---|---|",
+    ]
+    notes = []
+    for figure in report["figures"]:
+        target = figure.get("target_ratio_p50")
+        for stat in ("p50", "p99"):
+            ratio = figure[f"ratio_{stat}"]
+            goal = "—"
+            if stat == "p50" and target is not None:
+                goal = f"≤ {target:g}x: {'met' if ratio <= target else 'missed'}"
+            lines.append(f"| {figure['name']} {stat} | {show(figure[stat], figure['unit'])} | "
+                         f"{show(figure[f'baseline_{stat}'], figure['unit'])} | {ratio:.2f}x | "
+                         f"{goal} |")
+        notes.append(f"- {figure['name']}: {figure['samples']} samples a side; baseline: "
+                     f"{figure.get('baseline', 'not described')}")
+    for step in report["env_step"]:
+        lines.append(f"| {step['name']} (in-process, CPU time) | "
+                     f"{show(step['cpu_time'], step['unit'])} | — | — | — |")
+    if report["env_step"]:
+        notes.append("- env_step/*: env_step_bench's BM_Step, mean CPU time of one step "
+                     "(episode resets included), no server and no network")
+    return "\n".join(lines + [""] + notes) + "\n"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--figures", action="append", default=[],
+                        help="a file of figures, one JSON object a line (repeatable)")
+    parser.add_argument("--env-step", help="env_step_bench --benchmark_format=json output")
+    parser.add_argument("--out", help="where to write the report as JSON")
+    parser.add_argument("--load-average",
+                        help="the load average when the run began (default: now, at the end)")
+    args = parser.parse_args()
+
+    figures = []
+    for path in args.figures:
+        with open(path) as f:
+            figures += parse_figures(f.read())
+    env_step = []
+    if args.env_step:
+        with open(args.env_step) as f:
+            env_step = parse_env_step(f.read())
+    report = {
+        "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+        "machine": machine(),
+        "load_average": (args.load_average
+                         or " ".join(f"{load:.2f}" for load in os.getloadavg())),
+        "figures": figures,
+        "env_step": env_step,
+    }
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(report, f, indent=2)
+            f.write("\n")
+    sys.stdout.write(markdown(report))
+
+
+if __name__ == "__main__":
+    main()
