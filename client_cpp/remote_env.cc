@@ -53,7 +53,8 @@ RemoteEnv::RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options
       handle_(std::move(handle)),
       spec_(std::move(spec)),
       observation_space_(std::move(observation_space)),
-      action_space_(std::move(action_space)) {}
+      action_space_(std::move(action_space)),
+      session_(*stub_, handle_) {}
 
 RemoteEnv::~RemoteEnv() {
   if (!closed_) Close().IgnoreError();
@@ -67,22 +68,6 @@ absl::Status RemoteEnv::CheckOpen() const {
   return absl::OkStatus();
 }
 
-absl::Status RemoteEnv::SessionCall(v1::SessionRequest& request, v1::SessionResponse* response) {
-  if (session_ == nullptr || session_->broken()) {
-    session_ = std::make_unique<SessionStream>(*stub_);
-    session_bound_ = false;
-  }
-  // The stream is bound by its first request; later ones need not repeat the handle.
-  if (!session_bound_) {
-    if (request.has_reset()) request.mutable_reset()->set_handle(handle_);
-    if (request.has_step()) request.mutable_step()->set_handle(handle_);
-    if (request.has_render()) request.mutable_render()->set_handle(handle_);
-  }
-  const absl::Status status = session_->Call(request, response, options_.timeout);
-  session_bound_ = !session_->broken();
-  return status;
-}
-
 absl::StatusOr<ResetResult> RemoteEnv::Reset(std::optional<uint64_t> seed, const Struct& options) {
   RETURN_IF_ERROR(CheckOpen());
   v1::ResetRequest request;
@@ -94,7 +79,7 @@ absl::StatusOr<ResetResult> RemoteEnv::Reset(std::optional<uint64_t> seed, const
   if (options_.streaming) {
     v1::SessionRequest session_request;
     *session_request.mutable_reset() = std::move(request);
-    RETURN_IF_ERROR(SessionCall(session_request, &session_response));
+    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
     response = &session_response.reset();
   } else {
     request.set_handle(handle_);
@@ -114,7 +99,7 @@ absl::StatusOr<StepResult> RemoteEnv::Step(const Tensor& action) {
   if (options_.streaming) {
     v1::SessionRequest session_request;
     wire::TensorToProto(action, session_request.mutable_step()->mutable_action());
-    RETURN_IF_ERROR(SessionCall(session_request, &session_response));
+    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
     response = &session_response.step();
   } else {
     v1::StepRequest request;
@@ -137,7 +122,7 @@ absl::StatusOr<RenderFrame> RemoteEnv::Render() {
   if (options_.streaming) {
     v1::SessionRequest session_request;
     session_request.mutable_render();
-    RETURN_IF_ERROR(SessionCall(session_request, &session_response));
+    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
     response = session_response.mutable_render();
   } else {
     v1::RenderRequest request;
@@ -154,7 +139,7 @@ absl::StatusOr<RenderFrame> RemoteEnv::Render() {
 
 absl::Status RemoteEnv::Close() {
   if (closed_) return absl::OkStatus();
-  session_.reset();  // Ends the stream before the environment goes.
+  session_.End();  // The stream ends before the environment goes.
   v1::CloseRequest request;
   request.set_handle(handle_);
   v1::CloseResponse response;

@@ -81,8 +81,6 @@ class RemoteEnv final : public Env {
             v1::EnvSpec spec, Space observation_space, Space action_space);
 
   absl::Status CheckOpen() const;
-  // Sends `request` on the session stream (opening one when there is none or it broke).
-  absl::Status SessionCall(v1::SessionRequest& request, v1::SessionResponse* response);
 
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::EnvService::Stub> stub_;
@@ -92,8 +90,7 @@ class RemoteEnv final : public Env {
   Space observation_space_;
   Space action_space_;
   bool closed_ = false;
-  std::unique_ptr<SessionStream> session_;  // with MakeOptions::streaming, once used
-  bool session_bound_ = false;              // the stream knows the handle
+  BoundSession session_;  // used with MakeOptions::streaming
 };
 
 // The specs of every environment the server offers (for their default kwargs).

@@ -13,7 +13,9 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
+#include <string>
 
 #include "absl/status/status.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
@@ -56,6 +58,26 @@ class SessionStream final
   bool cancelled_ = false;
   bool hold_released_ = false;
   absl::Status final_status_;
+};
+
+// BoundSession: the Session stream of one environment as its client holds it: opened at the
+// first call (and again after a stream broke), given the handle on its first request only.
+class BoundSession {
+ public:
+  BoundSession(v1::EnvService::Stub& stub, std::string handle)
+      : stub_(stub), handle_(std::move(handle)) {}
+
+  // Sends `request` (its handle left empty) and waits up to `timeout` for the answer.
+  absl::Status Call(v1::SessionRequest& request, v1::SessionResponse* response,
+                    std::chrono::milliseconds timeout);
+  // Ends the stream, if one is open.
+  void End() { stream_.reset(); }
+
+ private:
+  v1::EnvService::Stub& stub_;
+  const std::string handle_;
+  std::unique_ptr<SessionStream> stream_;
+  bool bound_ = false;  // the open stream knows the handle
 };
 
 }  // namespace gymrpc::client

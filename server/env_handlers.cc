@@ -29,13 +29,15 @@ v1::KwargType KwargTypeToProto(envs::KwargType type) {
   return v1::KWARG_TYPE_UNSPECIFIED;
 }
 
-// The spec of `env` as made: the registry's entry with the environment's own spaces.
-void SpecToProto(const envs::EnvSpec& spec, const envs::Env& env,
+// The spec of an environment as made: the registry's entry with the environment's own spaces
+// (those of one copy, for a vector environment).
+void SpecToProto(const envs::EnvSpec& spec, const Space& observation_space,
+                 const Space& action_space, bool has_transition_model,
                  std::optional<int> max_episode_steps, v1::EnvSpec* proto) {
   proto->set_id(spec.id);
   proto->set_description(spec.description);
-  wire::SpaceToProto(env.observation_space(), proto->mutable_observation_space());
-  wire::SpaceToProto(env.action_space(), proto->mutable_action_space());
+  wire::SpaceToProto(observation_space, proto->mutable_observation_space());
+  wire::SpaceToProto(action_space, proto->mutable_action_space());
   if (max_episode_steps) proto->set_max_episode_steps(*max_episode_steps);
   if (spec.reward_threshold) proto->set_reward_threshold(*spec.reward_threshold);
   for (const std::string& mode : spec.render_modes) proto->add_render_modes(mode);
@@ -49,13 +51,53 @@ void SpecToProto(const envs::EnvSpec& spec, const envs::Env& env,
     if (kwarg.min) out->set_min(*kwarg.min);
     if (kwarg.max) out->set_max(*kwarg.max);
   }
-  proto->set_has_transition_model(env.transition_model() != nullptr);
+  proto->set_has_transition_model(has_transition_model);
+}
+
+void SpecToProto(const envs::EnvSpec& spec, const envs::Env& env,
+                 std::optional<int> max_episode_steps, v1::EnvSpec* proto) {
+  SpecToProto(spec, env.observation_space(), env.action_space(), env.transition_model() != nullptr,
+              max_episode_steps, proto);
+}
+
+// The environment of a session that holds one; FailedPrecondition for a vector environment.
+absl::StatusOr<envs::Env*> SingleEnv(const Session& session, absl::string_view call) {
+  if (session.env != nullptr) return session.env.get();
+  return absl::FailedPreconditionError(absl::StrCat(
+      "this handle is a vector environment of ", session.vector_env->num_envs(), " copies of ",
+      session.env_id, ", which has no ", call, "; use VectorReset and VectorStep"));
+}
+
+// The vector environment of a session that holds one; FailedPrecondition otherwise.
+absl::StatusOr<envs::VectorEnv*> VectorEnvOf(const Session& session, absl::string_view call) {
+  if (session.vector_env != nullptr) return session.vector_env.get();
+  return absl::FailedPreconditionError(
+      absl::StrCat("this handle is one ", session.env_id,
+                   ", not a vector environment; use Reset "
+                   "and Step, or Make with num_envs for a vector environment to ",
+                   call));
+}
+
+absl::StatusOr<AutoresetMode> AutoresetModeFromProto(v1::AutoresetMode mode) {
+  switch (mode) {
+    case v1::AUTORESET_MODE_UNSPECIFIED:
+    case v1::AUTORESET_MODE_NEXT_STEP:
+      return AutoresetMode::kNextStep;
+    case v1::AUTORESET_MODE_SAME_STEP:
+      return AutoresetMode::kSameStep;
+    case v1::AUTORESET_MODE_DISABLED:
+      return AutoresetMode::kDisabled;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("autoreset_mode ", static_cast<int>(mode),
+                       " is not an AutoresetMode (NEXT_STEP, SAME_STEP or DISABLED)"));
+  }
 }
 
 }  // namespace
 
-EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions)
-    : registry_(registry), sessions_(sessions) {
+EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool)
+    : registry_(registry), sessions_(sessions), pool_(pool) {
   for (const envs::EnvSpec* spec : registry_.List()) {
     // The spaces of an id depend on its kwargs; the listing shows those of the defaults.
     absl::StatusOr<std::unique_ptr<envs::Env>> env = registry_.Make(spec->id);
@@ -82,6 +124,11 @@ absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse*
   ASSIGN_OR_RETURN(const envs::EnvSpec* spec, registry_.Find(request.env_id()));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
+  if (request.has_num_envs()) return MakeVector(request, *spec, max_episode_steps, response);
+  if (request.autoreset_mode() != v1::AUTORESET_MODE_UNSPECIFIED) {
+    return absl::InvalidArgumentError(
+        "autoreset_mode applies to vector environments: set num_envs too, or leave it unset");
+  }
   ASSIGN_OR_RETURN(std::unique_ptr<envs::Env> env,
                    registry_.Make(request.env_id(), wire::StructFromProto(request.kwargs()),
                                   request.render_mode(), max_episode_steps));
@@ -96,14 +143,50 @@ absl::Status EnvHandlers::Reset(const v1::ResetRequest& request, v1::ResetRespon
   return ResetHandle(request.handle(), request, response);
 }
 
+absl::Status EnvHandlers::MakeVector(const v1::MakeRequest& request, const envs::EnvSpec& spec,
+                                     std::optional<int> max_episode_steps,
+                                     v1::MakeResponse* response) {
+  const int num_envs = request.num_envs();
+  if (num_envs < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("num_envs must be at least 1 for a vector environment (leave it unset for "
+                     "one environment), got ",
+                     num_envs));
+  }
+  // Refused before the copies are made, not after.
+  if (static_cast<size_t>(num_envs) > sessions_.max_sessions()) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("num_envs ", num_envs, " exceeds the server's maximum of ",
+                     sessions_.max_sessions(), " live environments (--max_envs)"));
+  }
+  if (!request.render_mode().empty()) {
+    return absl::InvalidArgumentError(
+        "vector environments do not render: leave render_mode empty, or make single "
+        "environments to render");
+  }
+  ASSIGN_OR_RETURN(AutoresetMode mode, AutoresetModeFromProto(request.autoreset_mode()));
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<envs::VectorEnv> vector_env,
+      envs::MakeVectorEnv(registry_, request.env_id(), num_envs,
+                          wire::StructFromProto(request.kwargs()), max_episode_steps, mode, pool_));
+  SpecToProto(spec, vector_env->single_observation_space(), vector_env->single_action_space(),
+              /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
+  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec.id, std::move(vector_env)));
+  VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
+  response->set_handle(std::move(handle));
+  response->set_num_envs(num_envs);
+  return absl::OkStatus();
+}
+
 absl::Status EnvHandlers::ResetHandle(const std::string& handle, const v1::ResetRequest& request,
                                       v1::ResetResponse* response) {
   ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Reset"));
   const Struct options = wire::StructFromProto(request.options());
   const std::optional<uint64_t> seed =
       request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
   std::lock_guard lock(session->mu);
-  ASSIGN_OR_RETURN(ResetResult result, session->env->Reset(seed, options));
+  ASSIGN_OR_RETURN(ResetResult result, env->Reset(seed, options));
   wire::TensorToProto(result.observation, response->mutable_observation());
   wire::StructToProto(result.info, response->mutable_info());
   return absl::OkStatus();
@@ -116,12 +199,13 @@ absl::Status EnvHandlers::Step(const v1::StepRequest& request, v1::StepResponse*
 absl::Status EnvHandlers::StepHandle(const std::string& handle, const v1::StepRequest& request,
                                      v1::StepResponse* response) {
   ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Step"));
   if (!request.has_action()) {
     return absl::InvalidArgumentError("action is missing: set StepRequest.action to a tensor");
   }
   ASSIGN_OR_RETURN(Tensor action, wire::TensorFromProto(request.action(), "action"));
   std::lock_guard lock(session->mu);
-  ASSIGN_OR_RETURN(StepResult result, session->env->Step(action));
+  ASSIGN_OR_RETURN(StepResult result, env->Step(action));
   wire::TensorToProto(result.observation, response->mutable_observation());
   response->set_reward(result.reward);
   response->set_terminated(result.terminated);
@@ -136,8 +220,9 @@ absl::Status EnvHandlers::Render(const v1::RenderRequest& request, v1::RenderRes
 
 absl::Status EnvHandlers::RenderHandle(const std::string& handle, v1::RenderResponse* response) {
   ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Render"));
   std::lock_guard lock(session->mu);
-  ASSIGN_OR_RETURN(RenderFrame frame, session->env->Render());
+  ASSIGN_OR_RETURN(RenderFrame frame, env->Render());
   if (auto* text = std::get_if<std::string>(&frame)) {
     response->set_ansi(std::move(*text));
   } else {
@@ -158,8 +243,9 @@ absl::Status EnvHandlers::Close(const v1::CloseRequest& request, v1::CloseRespon
 absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest& request,
                                              v1::GetTransitionModelResponse* response) {
   ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "GetTransitionModel"));
   // The model is built with the environment and never changes, so no lock is needed.
-  const TransitionModel* model = session->env->transition_model();
+  const TransitionModel* model = env->transition_model();
   if (model == nullptr) {
     return absl::FailedPreconditionError(
         absl::StrCat(session->env_id,
@@ -167,6 +253,53 @@ absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest
                      "only discrete environments publish one"));
   }
   wire::TransitionModelToProto(*model, response);
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::VectorReset(const v1::VectorResetRequest& request,
+                                      v1::VectorResetResponse* response) {
+  return VectorResetHandle(request.handle(), request, response);
+}
+
+absl::Status EnvHandlers::VectorResetHandle(const std::string& handle,
+                                            const v1::VectorResetRequest& request,
+                                            v1::VectorResetResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(envs::VectorEnv * vector_env, VectorEnvOf(*session, "VectorReset"));
+  const Struct options = wire::StructFromProto(request.options());
+  const std::optional<uint64_t> seed =
+      request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
+  const std::vector<bool> mask(request.reset_mask().begin(), request.reset_mask().end());
+  std::lock_guard lock(session->mu);
+  ASSIGN_OR_RETURN(VectorResetResult result,
+                   vector_env->Reset(seed, options, mask.empty() ? nullptr : &mask));
+  wire::TensorToProto(result.observations, response->mutable_observations());
+  for (const Struct& info : result.infos) wire::StructToProto(info, response->add_infos());
+  return absl::OkStatus();
+}
+
+absl::Status EnvHandlers::VectorStep(const v1::VectorStepRequest& request,
+                                     v1::VectorStepResponse* response) {
+  return VectorStepHandle(request.handle(), request, response);
+}
+
+absl::Status EnvHandlers::VectorStepHandle(const std::string& handle,
+                                           const v1::VectorStepRequest& request,
+                                           v1::VectorStepResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(envs::VectorEnv * vector_env, VectorEnvOf(*session, "VectorStep"));
+  if (!request.has_actions()) {
+    return absl::InvalidArgumentError(
+        "actions is missing: set VectorStepRequest.actions to a tensor of shape (num_envs, ...)");
+  }
+  ASSIGN_OR_RETURN(Tensor actions, wire::TensorFromProto(request.actions(), "actions"));
+  std::lock_guard lock(session->mu);
+  ASSIGN_OR_RETURN(VectorStepResult result, vector_env->Step(actions));
+  wire::TensorToProto(result.observations, response->mutable_observations());
+  response->mutable_rewards()->Add(result.rewards.begin(), result.rewards.end());
+  for (bool terminated : result.terminated) response->add_terminated(terminated);
+  for (bool truncated : result.truncated) response->add_truncated(truncated);
+  for (const Struct& info : result.infos) wire::StructToProto(info, response->add_infos());
   return absl::OkStatus();
 }
 
@@ -183,6 +316,12 @@ absl::Status EnvHandlers::SessionRequest(const v1::SessionRequest& request,
     case v1::SessionRequest::kRender:
       named = &request.render().handle();
       break;
+    case v1::SessionRequest::kVectorReset:
+      named = &request.vector_reset().handle();
+      break;
+    case v1::SessionRequest::kVectorStep:
+      named = &request.vector_step().handle();
+      break;
     case v1::SessionRequest::REQUEST_NOT_SET:
       break;
   }
@@ -190,13 +329,14 @@ absl::Status EnvHandlers::SessionRequest(const v1::SessionRequest& request,
     if (named == nullptr || named->empty()) {
       return absl::InvalidArgumentError(
           "the first request of a session names its environment: set the handle that Make "
-          "returned in its reset, step or render request");
+          "returned in its request");
     }
     *bound_handle = *named;
   }
   absl::Status status;
   if (named == nullptr) {
-    status = absl::InvalidArgumentError("empty session request: set one of reset, step or render");
+    status = absl::InvalidArgumentError(
+        "empty session request: set one of reset, step, render, vector_reset or vector_step");
   } else if (!named->empty() && *named != *bound_handle) {
     status = absl::InvalidArgumentError(
         absl::StrCat("this session is bound to handle ", *bound_handle, "; a request for handle ",
@@ -205,6 +345,12 @@ absl::Status EnvHandlers::SessionRequest(const v1::SessionRequest& request,
     status = ResetHandle(*bound_handle, request.reset(), response->mutable_reset());
   } else if (request.has_step()) {
     status = StepHandle(*bound_handle, request.step(), response->mutable_step());
+  } else if (request.has_vector_reset()) {
+    status =
+        VectorResetHandle(*bound_handle, request.vector_reset(), response->mutable_vector_reset());
+  } else if (request.has_vector_step()) {
+    status =
+        VectorStepHandle(*bound_handle, request.vector_step(), response->mutable_vector_step());
   } else {
     status = RenderHandle(*bound_handle, response->mutable_render());
   }

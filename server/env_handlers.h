@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "common/thread_pool.h"
 #include "envs/registry.h"
 #include "gymrpc/v1/env_service.pb.h"
 #include "server/session_store.h"
@@ -15,8 +16,9 @@ namespace gymrpc::server {
 
 class EnvHandlers {
  public:
-  // Both must outlive the handlers. The registry's specs are listed once, here.
-  EnvHandlers(const envs::Registry& registry, SessionStore& sessions);
+  // All must outlive the handlers; `pool` steps the copies of vector environments (null: one
+  // after the other on the calling thread). The registry's specs are listed once, here.
+  EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool = nullptr);
 
   absl::Status ListEnvs(const v1::ListEnvsRequest& request, v1::ListEnvsResponse* response) const;
   absl::Status Make(const v1::MakeRequest& request, v1::MakeResponse* response);
@@ -26,6 +28,9 @@ class EnvHandlers {
   absl::Status Close(const v1::CloseRequest& request, v1::CloseResponse* response);
   absl::Status GetTransitionModel(const v1::GetTransitionModelRequest& request,
                                   v1::GetTransitionModelResponse* response);
+  absl::Status VectorReset(const v1::VectorResetRequest& request,
+                           v1::VectorResetResponse* response);
+  absl::Status VectorStep(const v1::VectorStepRequest& request, v1::VectorStepResponse* response);
 
   // One request of a Session stream. `bound_handle` is the stream's handle, empty until its
   // first request names one. A refused request becomes response->error (and OK is returned:
@@ -40,9 +45,16 @@ class EnvHandlers {
   absl::Status StepHandle(const std::string& handle, const v1::StepRequest& request,
                           v1::StepResponse* response);
   absl::Status RenderHandle(const std::string& handle, v1::RenderResponse* response);
+  absl::Status VectorResetHandle(const std::string& handle, const v1::VectorResetRequest& request,
+                                 v1::VectorResetResponse* response);
+  absl::Status VectorStepHandle(const std::string& handle, const v1::VectorStepRequest& request,
+                                v1::VectorStepResponse* response);
+  absl::Status MakeVector(const v1::MakeRequest& request, const envs::EnvSpec& spec,
+                          std::optional<int> max_episode_steps, v1::MakeResponse* response);
 
   const envs::Registry& registry_;
   SessionStore& sessions_;
+  ThreadPool* pool_;
   v1::ListEnvsResponse listing_;
 };
 

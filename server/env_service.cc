@@ -58,6 +58,18 @@ grpc::ServerUnaryReactor* EnvService::GetTransitionModel(
   return Serve(context, [&] { return handlers_.GetTransitionModel(*request, response); });
 }
 
+grpc::ServerUnaryReactor* EnvService::VectorReset(grpc::CallbackServerContext* context,
+                                                  const v1::VectorResetRequest* request,
+                                                  v1::VectorResetResponse* response) {
+  return Serve(context, [&] { return handlers_.VectorReset(*request, response); });
+}
+
+grpc::ServerUnaryReactor* EnvService::VectorStep(grpc::CallbackServerContext* context,
+                                                 const v1::VectorStepRequest* request,
+                                                 v1::VectorStepResponse* response) {
+  return Serve(context, [&] { return handlers_.VectorStep(*request, response); });
+}
+
 grpc::ServerBidiReactor<v1::SessionRequest, v1::SessionResponse>* EnvService::Session(
     grpc::CallbackServerContext*) {
   return new SessionReactor(handlers_, tracker_);

@@ -51,6 +51,12 @@ class EnvService final : public v1::EnvService::CallbackService {
   grpc::ServerUnaryReactor* GetTransitionModel(grpc::CallbackServerContext* context,
                                                const v1::GetTransitionModelRequest* request,
                                                v1::GetTransitionModelResponse* response) override;
+  grpc::ServerUnaryReactor* VectorReset(grpc::CallbackServerContext* context,
+                                        const v1::VectorResetRequest* request,
+                                        v1::VectorResetResponse* response) override;
+  grpc::ServerUnaryReactor* VectorStep(grpc::CallbackServerContext* context,
+                                       const v1::VectorStepRequest* request,
+                                       v1::VectorStepResponse* response) override;
   grpc::ServerBidiReactor<v1::SessionRequest, v1::SessionResponse>* Session(
       grpc::CallbackServerContext* context) override;
 

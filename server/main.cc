@@ -5,6 +5,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "common/thread_pool.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
@@ -25,7 +27,12 @@ DEFINE_string(host, "127.0.0.1",
               "Address to listen on. The default serves this machine only; listening on another "
               "interface (e.g. 0.0.0.0) exposes the server to the network.");
 DEFINE_int32(port, 50051, "Port to listen on; 0 lets the kernel pick a free one.");
-DEFINE_int32(max_envs, 1024, "Maximum number of live environments; Make beyond it fails.");
+DEFINE_int32(max_envs, 1024,
+             "Maximum number of live environments, a vector environment counting its copies; "
+             "Make beyond it fails.");
+DEFINE_int32(vector_threads, 0,
+             "Threads that step the copies of vector environments, the calling gRPC thread "
+             "included, shared by all of them; 0 means one per core.");
 DEFINE_int32(idle_timeout_seconds, 600,
              "Close an environment after this many seconds without a call; 0 never does.");
 DEFINE_double(drain_seconds, 1.0,
@@ -52,6 +59,7 @@ bool ValidFlags() {
   };
   check(FLAGS_port >= 0 && FLAGS_port <= 65535, "--port must be in [0, 65535]");
   check(FLAGS_max_envs > 0, "--max_envs must be positive");
+  check(FLAGS_vector_threads >= 0, "--vector_threads must be >= 0");
   check(FLAGS_idle_timeout_seconds >= 0, "--idle_timeout_seconds must be >= 0");
   check(FLAGS_drain_seconds >= 0, "--drain_seconds must be >= 0");
   check(FLAGS_shutdown_grace_seconds >= 0, "--shutdown_grace_seconds must be >= 0");
@@ -86,7 +94,12 @@ int main(int argc, char** argv) {
   gymrpc::server::SessionStore sessions(
       {.max_sessions = static_cast<size_t>(FLAGS_max_envs),
        .idle_timeout = std::chrono::seconds(FLAGS_idle_timeout_seconds)});
-  gymrpc::server::EnvHandlers handlers(registry, sessions);
+  const int vector_threads =
+      FLAGS_vector_threads > 0
+          ? FLAGS_vector_threads
+          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  gymrpc::ThreadPool vector_pool(vector_threads);
+  gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool);
   gymrpc::server::EnvService service(handlers);
 
   grpc::EnableDefaultHealthCheckService(true);
@@ -107,7 +120,8 @@ int main(int argc, char** argv) {
   }
   std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
   LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
-            << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds;
+            << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds
+            << " --vector_threads=" << vector_threads;
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);

@@ -45,14 +45,25 @@ std::string SessionStore::NewHandle() {
 }
 
 absl::StatusOr<std::string> SessionStore::Add(std::string env_id, std::unique_ptr<envs::Env> env) {
-  auto session = std::make_shared<Session>(std::move(env_id), std::move(env));
+  return AddSession(std::make_shared<Session>(std::move(env_id), std::move(env)));
+}
+
+absl::StatusOr<std::string> SessionStore::Add(std::string env_id,
+                                              std::unique_ptr<envs::VectorEnv> env) {
+  return AddSession(std::make_shared<Session>(std::move(env_id), std::move(env)));
+}
+
+absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> session) {
   std::string handle = NewHandle();
   std::lock_guard lock(mu_);
-  if (sessions_.size() >= options_.max_sessions) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat("the server already holds its maximum of ", options_.max_sessions,
-                     " live environments (--max_envs); Close environments you no longer use"));
+  const size_t wanted = session->copies();
+  if (copies_ + wanted > options_.max_sessions) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the server would exceed its maximum of ", options_.max_sessions,
+        " live environments (--max_envs; a vector environment counts its copies): it holds ",
+        copies_, " and this Make asks for ", wanted, "; Close environments you no longer use"));
   }
+  copies_ += wanted;
   sessions_.emplace(handle, Entry{std::move(session), options_.now()});
   return handle;
 }
@@ -91,6 +102,7 @@ absl::Status SessionStore::Remove(const std::string& handle) {
                                               "': use a handle that Make returned"));
     }
     removed = std::move(it->second.session);
+    copies_ -= removed->copies();
     sessions_.erase(it);
     Remember(handle, /*idle=*/false);
   }
@@ -116,6 +128,7 @@ size_t SessionStore::CloseIdle() {
     for (auto it = sessions_.begin(); it != sessions_.end();) {
       if (now - it->second.last_used > options_.idle_timeout) {
         LOG(INFO) << "closing idle environment " << it->second.session->env_id << " " << it->first;
+        copies_ -= it->second.session->copies();
         idle.push_back(std::move(it->second.session));
         Remember(it->first, /*idle=*/true);
         it = sessions_.erase(it);
@@ -130,6 +143,11 @@ size_t SessionStore::CloseIdle() {
 size_t SessionStore::size() const {
   std::lock_guard lock(mu_);
   return sessions_.size();
+}
+
+size_t SessionStore::copies() const {
+  std::lock_guard lock(mu_);
+  return copies_;
 }
 
 void SessionStore::ReaperLoop() {

@@ -18,17 +18,25 @@
 
 #include "absl/status/statusor.h"
 #include "envs/env.h"
+#include "envs/vector_env.h"
 
 namespace gymrpc::server {
 
-// One live environment. Hold `mu` while using `env`.
+// One live environment, or one vector environment (then `env` is null). Hold `mu` while
+// using either.
 struct Session {
   Session(std::string id, std::unique_ptr<envs::Env> e)
       : env_id(std::move(id)), env(std::move(e)) {}
+  Session(std::string id, std::unique_ptr<envs::VectorEnv> v)
+      : env_id(std::move(id)), vector_env(std::move(v)) {}
+
+  // The environments it holds, against --max_envs.
+  size_t copies() const { return vector_env ? static_cast<size_t>(vector_env->num_envs()) : 1; }
 
   const std::string env_id;
   std::mutex mu;
   std::unique_ptr<envs::Env> env;
+  std::unique_ptr<envs::VectorEnv> vector_env;
 };
 
 class SessionStore {
@@ -36,7 +44,8 @@ class SessionStore {
   using Clock = std::chrono::steady_clock;
 
   struct Options {
-    // Live environments at most; Add beyond it is refused.
+    // Live environments at most, a vector environment counting its copies; Add beyond it is
+    // refused.
     size_t max_sessions = 1024;
     // An environment that no call has touched for this long is closed. Zero: never.
     std::chrono::milliseconds idle_timeout{0};
@@ -52,6 +61,7 @@ class SessionStore {
 
   // Stores `env` and returns its new handle; ResourceExhausted when the store is full.
   absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::Env> env);
+  absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::VectorEnv> env);
   // The session of `handle`, marked as used now; NotFound for a handle never made, closed, or
   // closed for being idle (the message says which, as far as the store remembers).
   absl::StatusOr<std::shared_ptr<Session>> Get(const std::string& handle);
@@ -62,7 +72,10 @@ class SessionStore {
   // thread calls this.
   size_t CloseIdle();
 
+  // Live handles, and the environments behind them (vector copies counted one by one).
   size_t size() const;
+  size_t copies() const;
+  size_t max_sessions() const { return options_.max_sessions; }
 
  private:
   struct Entry {
@@ -71,6 +84,7 @@ class SessionStore {
   };
 
   std::string NewHandle();
+  absl::StatusOr<std::string> AddSession(std::shared_ptr<Session> session);
   // Keeps `handle` among the recently closed ones. Needs mu_.
   void Remember(const std::string& handle, bool idle);
   void ReaperLoop();
@@ -78,6 +92,7 @@ class SessionStore {
   const Options options_;
   mutable std::mutex mu_;
   std::unordered_map<std::string, Entry> sessions_;
+  size_t copies_ = 0;  // the sum of sessions_' copies()
   // Recently closed handles (bounded), so a late call gets "closed" rather than "unknown".
   std::deque<std::string> closed_order_;
   std::unordered_map<std::string, bool> closed_;  // handle -> closed for being idle

@@ -9,6 +9,8 @@ gymrpc_set_warnings(gymrpc_server_process)
 
 gymrpc_add_test(NAME remote_env_test SOURCES remote_env_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
+gymrpc_add_test(NAME remote_vector_env_test SOURCES remote_vector_env_test.cc
+                LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME session_stream_test SOURCES session_stream_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME server_errors_test SOURCES server_errors_test.cc

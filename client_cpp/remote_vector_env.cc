@@ -1,0 +1,160 @@
+#include "client_cpp/remote_vector_env.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+#include "wire/convert.h"
+
+namespace gymrpc::client {
+namespace {
+
+std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() + timeout);
+  return context;
+}
+
+v1::AutoresetMode AutoresetModeToProto(AutoresetMode mode) {
+  switch (mode) {
+    case AutoresetMode::kNextStep:
+      return v1::AUTORESET_MODE_NEXT_STEP;
+    case AutoresetMode::kSameStep:
+      return v1::AUTORESET_MODE_SAME_STEP;
+    case AutoresetMode::kDisabled:
+      return v1::AUTORESET_MODE_DISABLED;
+  }
+  return v1::AUTORESET_MODE_UNSPECIFIED;
+}
+
+std::vector<Struct> InfosFromProto(
+    const google::protobuf::RepeatedPtrField<google::protobuf::Struct>& infos) {
+  std::vector<Struct> out;
+  out.reserve(infos.size());
+  for (const google::protobuf::Struct& info : infos) out.push_back(wire::StructFromProto(info));
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> RemoteVectorEnv::Make(
+    std::shared_ptr<grpc::Channel> channel, std::string_view env_id, int num_envs,
+    const Struct& kwargs, VectorMakeOptions options) {
+  v1::MakeRequest request;
+  request.set_env_id(std::string(env_id));
+  wire::StructToProto(kwargs, request.mutable_kwargs());
+  request.set_num_envs(num_envs);
+  request.set_autoreset_mode(AutoresetModeToProto(options.autoreset_mode));
+  if (options.max_episode_steps) request.set_max_episode_steps(*options.max_episode_steps);
+  v1::MakeResponse response;
+  auto stub = v1::EnvService::NewStub(channel);
+  RETURN_IF_ERROR(wire::FromGrpcStatus(
+      stub->Make(ContextWithTimeout(options.timeout).get(), request, &response)));
+  ASSIGN_OR_RETURN(Space single_observation,
+                   wire::SpaceFromProto(response.spec().observation_space()));
+  ASSIGN_OR_RETURN(Space single_action, wire::SpaceFromProto(response.spec().action_space()));
+  ASSIGN_OR_RETURN(Space observation, BatchSpace(single_observation, response.num_envs()));
+  ASSIGN_OR_RETURN(Space action, BatchSpace(single_action, response.num_envs()));
+  return std::unique_ptr<RemoteVectorEnv>(new RemoteVectorEnv(
+      std::move(channel), options, std::move(*response.mutable_handle()), response.num_envs(),
+      std::move(*response.mutable_spec()), std::move(single_observation), std::move(single_action),
+      std::move(observation), std::move(action)));
+}
+
+RemoteVectorEnv::RemoteVectorEnv(std::shared_ptr<grpc::Channel> channel, VectorMakeOptions options,
+                                 std::string handle, int num_envs, v1::EnvSpec spec,
+                                 Space single_observation, Space single_action, Space observation,
+                                 Space action)
+    : channel_(std::move(channel)),
+      stub_(v1::EnvService::NewStub(channel_)),
+      options_(options),
+      handle_(std::move(handle)),
+      num_envs_(num_envs),
+      spec_(std::move(spec)),
+      single_observation_space_(std::move(single_observation)),
+      single_action_space_(std::move(single_action)),
+      observation_space_(std::move(observation)),
+      action_space_(std::move(action)),
+      session_(*stub_, handle_) {}
+
+RemoteVectorEnv::~RemoteVectorEnv() {
+  if (!closed_) Close().IgnoreError();
+}
+
+absl::Status RemoteVectorEnv::CheckOpen() const {
+  if (closed_) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "this vector environment of ", spec_.id(), " was closed by this client; make a new one"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<VectorResetResult> RemoteVectorEnv::Reset(std::optional<uint64_t> seed,
+                                                         const Struct& options,
+                                                         const std::vector<bool>& mask) {
+  RETURN_IF_ERROR(CheckOpen());
+  v1::VectorResetRequest request;
+  if (seed) request.set_seed(*seed);
+  wire::StructToProto(options, request.mutable_options());
+  for (bool reset : mask) request.add_reset_mask(reset);
+  v1::VectorResetResponse unary_response;
+  v1::SessionResponse session_response;
+  const v1::VectorResetResponse* response = &unary_response;
+  if (options_.streaming) {
+    v1::SessionRequest session_request;
+    *session_request.mutable_vector_reset() = std::move(request);
+    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
+    response = &session_response.vector_reset();
+  } else {
+    request.set_handle(handle_);
+    RETURN_IF_ERROR(wire::FromGrpcStatus(
+        stub_->VectorReset(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
+  }
+  ASSIGN_OR_RETURN(Tensor observations,
+                   wire::TensorFromProto(response->observations(), "observations"));
+  return VectorResetResult{std::move(observations), InfosFromProto(response->infos())};
+}
+
+absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
+  RETURN_IF_ERROR(CheckOpen());
+  v1::VectorStepResponse unary_response;
+  v1::SessionResponse session_response;
+  const v1::VectorStepResponse* response = &unary_response;
+  if (options_.streaming) {
+    v1::SessionRequest session_request;
+    wire::TensorToProto(actions, session_request.mutable_vector_step()->mutable_actions());
+    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
+    response = &session_response.vector_step();
+  } else {
+    v1::VectorStepRequest request;
+    request.set_handle(handle_);
+    wire::TensorToProto(actions, request.mutable_actions());
+    RETURN_IF_ERROR(wire::FromGrpcStatus(
+        stub_->VectorStep(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
+  }
+  ASSIGN_OR_RETURN(Tensor observations,
+                   wire::TensorFromProto(response->observations(), "observations"));
+  VectorStepResult result{std::move(observations),
+                          {response->rewards().begin(), response->rewards().end()},
+                          {response->terminated().begin(), response->terminated().end()},
+                          {response->truncated().begin(), response->truncated().end()},
+                          InfosFromProto(response->infos())};
+  const size_t n = static_cast<size_t>(num_envs_);
+  if (result.rewards.size() != n || result.terminated.size() != n || result.truncated.size() != n ||
+      result.infos.size() != n) {
+    return absl::DataLossError(absl::StrCat("the server answered a step of ", num_envs_,
+                                            " copies with another number of results"));
+  }
+  return result;
+}
+
+absl::Status RemoteVectorEnv::Close() {
+  if (closed_) return absl::OkStatus();
+  session_.End();
+  v1::CloseRequest request;
+  request.set_handle(handle_);
+  v1::CloseResponse response;
+  closed_ = true;
+  return wire::FromGrpcStatus(
+      stub_->Close(ContextWithTimeout(options_.timeout).get(), request, &response));
+}
+
+}  // namespace gymrpc::client
