@@ -17,7 +17,7 @@
 //   noise_dt                   0.01       ou only
 //   noise_scale                1.0        the scale's initial value, schedule.h names:
 //   noise_scale_min            0          its floor
-//   noise_scale_schedule       constant   (constant, linear, exponential)
+//   noise_scale_schedule       constant   (constant, linear, exponential, polynomial)
 //   noise_scale_decay          0          exponential rate per step
 //   noise_scale_decay_steps    10000      linear: steps to reach the floor
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_ACTION_NOISE_H_

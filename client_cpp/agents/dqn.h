@@ -41,7 +41,7 @@
 //   tau                      1.0      1: hard copy; < 1: Polyak step at each target update
 //   epsilon                  1.0      initial exploration probability
 //   epsilon_min              0.05     its floor
-//   epsilon_schedule         linear   (constant, linear, exponential)
+//   epsilon_schedule         linear   (constant, linear, exponential, polynomial)
 //   epsilon_decay            0.001    exponential rate per step
 //   epsilon_decay_steps      10000    linear: steps from epsilon to epsilon_min
 //

@@ -20,6 +20,9 @@ absl::StatusOr<TabularConfig> ReadTabularConfig(Hyperparameters& hyperparameters
                                                 const Space& action_space) {
   TabularConfig config;
   const ScheduleConfig& lr = config.learning_rate;
+  // Read first: it names the linear duration flag (learning_rate_decay_visits).
+  const std::string unit =
+      hyperparameters.Choice("learning_rate_unit", lr.unit, {"episodes", "visits"});
   config.learning_rate = ReadScheduleConfig(hyperparameters, "learning_rate",
                                             {.initial = lr.initial,
                                              .floor = lr.floor,
@@ -27,7 +30,8 @@ absl::StatusOr<TabularConfig> ReadTabularConfig(Hyperparameters& hyperparameters
                                              .decay = lr.decay,
                                              .decay_duration = lr.decay_duration,
                                              .min_value = 0.0,
-                                             .max_value = 1.0});
+                                             .max_value = 1.0},
+                                            unit);
   config.discount = hyperparameters.Double("discount", config.discount, 0.0, 1.0);
   config.initial_q = hyperparameters.Double("initial_q", config.initial_q);
   config.exploration = ReadExplorationConfig(hyperparameters);
@@ -40,6 +44,10 @@ absl::StatusOr<TabularAgent::Parts> TabularAgent::MakeParts(const Space& observa
                                                             const Space& action_space,
                                                             const TabularConfig& config) {
   ASSIGN_OR_RETURN(Schedule learning_rate, Schedule::Make(config.learning_rate));
+  if (config.learning_rate.unit != "episodes" && config.learning_rate.unit != "visits") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--learning_rate_unit=", config.learning_rate.unit, ": expected episodes or visits"));
+  }
   for (const auto& [flag, value] :
        {std::pair<const char*, double>{"learning_rate", config.learning_rate.initial},
         {"learning_rate_min", config.learning_rate.floor},
@@ -76,7 +84,10 @@ TabularAgent::TabularAgent(std::string kind, Space observation_space, Space acti
       discount_(config.discount),
       table_(discretizer_.num_states(), discretizer_.num_actions(), config.initial_q),
       explore_rng_(seed),
-      greedy_rng_(seed ^ kGreedyStream) {}
+      greedy_rng_(seed ^ kGreedyStream),
+      count_visits_(config.learning_rate.unit == "visits"),
+      visits_(count_visits_ ? table_.values().size() : 0, 0),
+      last_episode_step_size_(learning_rate_.Value(0)) {}
 
 Tensor TabularAgent::Act(const Tensor& observation, bool explore) {
   const int64_t state = discretizer_.State(observation);
@@ -88,12 +99,37 @@ int64_t TabularAgent::ExploreAction(int64_t state) {
   return exploration_.Select(table_.Row(state), episodes_, explore_rng_);
 }
 
-void TabularAgent::Update(int64_t state, int64_t action, double target) {
-  double& q = table_(state, action);
-  q += learning_rate() * (target - q);
+double TabularAgent::learning_rate() const {
+  return count_visits_ ? last_episode_step_size_ : learning_rate_.Value(episodes_);
 }
 
-void TabularAgent::EndEpisode() { ++episodes_; }
+int64_t TabularAgent::visits(int64_t state, int64_t action) const {
+  return count_visits_ ? visits_[static_cast<size_t>(state * table_.num_actions() + action)] : 0;
+}
+
+void TabularAgent::Update(int64_t state, int64_t action, double target) {
+  double step_size = 0.0;
+  if (count_visits_) {
+    int64_t& n = visits_[static_cast<size_t>(state * table_.num_actions() + action)];
+    step_size = learning_rate_.Value(n);
+    ++n;
+    step_size_sum_ += step_size;
+    ++step_size_count_;
+  } else {
+    step_size = learning_rate_.Value(episodes_);
+  }
+  double& q = table_(state, action);
+  q += step_size * (target - q);
+}
+
+void TabularAgent::EndEpisode() {
+  if (step_size_count_ > 0) {
+    last_episode_step_size_ = step_size_sum_ / static_cast<double>(step_size_count_);
+    step_size_sum_ = 0.0;
+    step_size_count_ = 0;
+  }
+  ++episodes_;
+}
 
 std::map<std::string, double> TabularAgent::Metrics() const {
   return {{exploration_.parameter_name(), exploration_.Value(episodes_)},
@@ -142,6 +178,12 @@ absl::Status TabularAgent::Load(const std::string& path) {
   discretizer_ = *std::move(discretizer);
   table_ = std::move(file.table);
   episodes_ = episodes;
+  if (count_visits_) {  // The file has no visit counts: count from 0 again.
+    visits_.assign(table_.values().size(), 0);
+    step_size_sum_ = 0.0;
+    step_size_count_ = 0;
+    last_episode_step_size_ = learning_rate_.Value(0);
+  }
   return absl::OkStatus();
 }
 

@@ -13,22 +13,26 @@
 // runs on PendulumCart-v0 as the thesis did.
 //
 // Schedules count episodes: Act, Observe and Metrics use the values of the current episode
-// (0 for the first), and EndEpisode moves on to the next. Exploring actions (Act with
-// explore = true) come from a generator seeded by `seed`; greedy actions (explore = false)
-// break ties from a second generator, so evaluating between training episodes does not change
-// what training does.
+// (0 for the first), and EndEpisode moves on to the next; only the learning rate may count
+// visits instead (learning_rate_unit, below). Exploring actions (Act with explore = true) come
+// from a generator seeded by `seed`; greedy actions (explore = false) break ties from a second
+// generator, so evaluating between training episodes does not change what training does.
 //
 // Hyperparameters (the names are gymrpc-train flags; the same for Q-learning and SARSA):
 //   learning_rate             0.1     step size alpha, in [0, 1]
 //   learning_rate_min         0       its floor
-//   learning_rate_schedule    exponential (constant, linear, exponential)
-//   learning_rate_decay       0       exponential rate per episode (0: constant learning rate)
-//   learning_rate_decay_episodes 1000 linear: episodes to reach the floor
+//   learning_rate_schedule    exponential (constant, linear, exponential, polynomial)
+//   learning_rate_decay       0       exponential: rate per unit (0: constant learning rate);
+//                                     polynomial: the power (schedule.h)
+//   learning_rate_decay_episodes 1000 linear: units to reach the floor (the flag is
+//                                     learning_rate_decay_visits when counting visits)
+//   learning_rate_unit        episodes  what the learning rate's time counts: episodes, or
+//                                     visits, the earlier updates n(s, a) of the pair updated
 //   discount                  0.99    gamma, in [0, 1]
 //   exploration               epsilon_greedy (or softmax)
 //   epsilon                   1.0     epsilon_greedy: initial probability of a random action
 //   epsilon_min               0.05    its floor
-//   epsilon_schedule          exponential (constant, linear, exponential)
+//   epsilon_schedule          exponential (constant, linear, exponential, polynomial)
 //   epsilon_decay             0.01    exponential rate per episode: epsilon * exp(-0.01 * t)
 //   epsilon_decay_episodes    1000    linear: episodes from epsilon down to epsilon_min
 //   temperature, temperature_min, temperature_schedule, temperature_decay,
@@ -39,7 +43,19 @@
 // Only the chosen exploration's flags are read, and the discretizer's only for Box spaces;
 // any other name is an unknown-hyperparameter error.
 //
-// Metrics: "epsilon" (or "temperature") and "learning_rate" of the current episode.
+// Metrics: "epsilon" (or "temperature") and "learning_rate" of the current episode (counting
+// visits, see below).
+//
+// Step sizes per visit (learning_rate_unit=visits): the update of Q(s, a) takes the schedule's
+// value at n(s, a), the number of earlier updates of that pair, so a pair the agent rarely
+// reaches still learns with large steps while a frequent one settles (a rate per episode has
+// decayed for every pair before a rare one has its samples). --learning_rate=1
+// --learning_rate_schedule=polynomial --learning_rate_decay=1 makes Q(s, a) the plain average
+// of its targets, the textbook 1 / n(s, a); a power in (0.5, 1) still converges and forgets
+// the first, poorly bootstrapped targets sooner; GridWorld-v0's robot with slip needs both the
+// counting and a power below 1 (0.9, with softmax exploration:
+// tests/unit/grid_world_learning_test.cc). The "learning_rate" metric is then the mean step size of
+// the updates of the episode that ended last (--learning_rate before any).
 //
 // Taxi-v3: --learning_rate=0.5 --discount=0.95 --epsilon_schedule=linear
 // --epsilon_decay_episodes=5000 --epsilon_min=0.1 plays optimally from all 300 starting states
@@ -47,8 +63,9 @@
 //
 // Save writes the table (q_table.h) with the agent kind, both spaces, the discretizer
 // settings and the episode count. Load reads it back into an agent made for the same spaces:
-// it takes the file's discretizer settings, table and episode count (so the schedules resume),
-// and fails, changing nothing, on a file of another agent kind or other spaces.
+// it takes the file's discretizer settings, table and episode count (so the schedules resume;
+// visit counts are not saved, and a loaded agent counts visits from 0 again), and fails,
+// changing nothing, on a file of another agent kind or other spaces.
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_Q_LEARNING_H_
 #define GYMRPC_CLIENT_CPP_AGENTS_Q_LEARNING_H_
 
@@ -56,6 +73,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -107,7 +125,12 @@ class TabularAgent : public Agent {
   const Discretizer& discretizer() const { return discretizer_; }
   // Episodes ended so far: the schedules' time.
   int64_t episodes() const { return episodes_; }
-  double learning_rate() const { return learning_rate_.Value(episodes_); }
+  // The "learning_rate" metric: the current episode's rate, or, counting visits, the mean step
+  // size of the last ended episode's updates.
+  double learning_rate() const;
+  // Earlier updates of (state, action): the learning rate's time when it counts visits (0
+  // otherwise, nothing is counted).
+  int64_t visits(int64_t state, int64_t action) const;
   double discount() const { return discount_; }
 
  protected:
@@ -117,8 +140,9 @@ class TabularAgent : public Agent {
     Schedule learning_rate;
     Exploration exploration;
   };
-  // InvalidArgument for a learning rate outside [0, 1], a discount outside [0, 1], a
-  // non-finite initial_q, or an invalid schedule, exploration or discretizer.
+  // InvalidArgument for a learning rate outside [0, 1], a learning-rate unit other than
+  // "episodes" or "visits", a discount outside [0, 1], a non-finite initial_q, or an invalid
+  // schedule, exploration or discretizer.
   static absl::StatusOr<Parts> MakeParts(const Space& observation_space, const Space& action_space,
                                          const TabularConfig& config);
 
@@ -127,7 +151,8 @@ class TabularAgent : public Agent {
 
   // The exploring action index for `state` (draws from the exploration generator).
   int64_t ExploreAction(int64_t state);
-  // Q(state, action) += learning_rate * (target - Q(state, action)).
+  // Q(state, action) += step size * (target - Q(state, action)), the step size being the
+  // learning rate of the current episode or of the pair's visit count.
   void Update(int64_t state, int64_t action, double target);
 
  private:
@@ -142,6 +167,12 @@ class TabularAgent : public Agent {
   int64_t episodes_ = 0;
   Rng explore_rng_;
   Rng greedy_rng_;
+  // learning_rate_unit=visits: n(s, a) by table index, and the step sizes of this episode.
+  bool count_visits_;
+  std::vector<int64_t> visits_;
+  double step_size_sum_ = 0.0;
+  int64_t step_size_count_ = 0;
+  double last_episode_step_size_;
 };
 
 class QLearningAgent final : public TabularAgent {

@@ -16,6 +16,8 @@ const char* ScheduleKindName(ScheduleKind kind) {
       return "linear";
     case ScheduleKind::kExponential:
       return "exponential";
+    case ScheduleKind::kPolynomial:
+      return "polynomial";
   }
   return "unknown";
 }
@@ -64,6 +66,8 @@ double Schedule::Value(int64_t t) const {
     }
     case ScheduleKind::kExponential:
       return std::max(config_.floor, config_.initial * std::exp(-config_.decay * time));
+    case ScheduleKind::kPolynomial:
+      return std::max(config_.floor, config_.initial * std::pow(1.0 + time, -config_.decay));
   }
   return config_.initial;
 }
@@ -79,9 +83,10 @@ ScheduleConfig ReadScheduleConfig(Hyperparameters& hyperparameters, const std::s
                                         defaults.min_value, defaults.max_value);
   const std::string kind =
       hyperparameters.Choice(absl::StrCat(name, "_schedule"), ScheduleKindName(defaults.kind),
-                             {"constant", "linear", "exponential"});
+                             {"constant", "linear", "exponential", "polynomial"});
   config.kind = kind == "linear"        ? ScheduleKind::kLinear
                 : kind == "exponential" ? ScheduleKind::kExponential
+                : kind == "polynomial"  ? ScheduleKind::kPolynomial
                                         : ScheduleKind::kConstant;
   config.decay = hyperparameters.Double(absl::StrCat(name, "_decay"), defaults.decay, 0.0);
   config.decay_duration =

@@ -8,14 +8,19 @@
 //   exponential   value(t) = max(floor, initial * exp(-decay * t))
 //                 (decay is a rate per unit of t: 0 keeps the initial value, 0.01 a unit takes
 //                 e-fold 100 units, the thesis swept 1e-3 ... 1e-1)
+//   polynomial    value(t) = max(floor, initial / (1 + t)^decay)
+//                 (decay is the power: 0 keeps the initial value, 1 is the harmonic
+//                 initial / (1 + t); as a step size counted per state-action visit, a power in
+//                 (0.5, 1] meets the Robbins-Monro conditions for Q-learning to converge)
 //
 // Every agent reads a schedule named NAME from the same flags (ReadScheduleConfig), so
 // --epsilon_decay means the same for every agent:
 //   --NAME                  the initial value
 //   --NAME_min              the floor
-//   --NAME_schedule         constant, linear or exponential
-//   --NAME_decay            the exponential rate per unit of t
-//   --NAME_decay_UNIT       linear: units of t (UNIT is "episodes" or "steps") to reach the floor
+//   --NAME_schedule         constant, linear, exponential or polynomial
+//   --NAME_decay            the exponential rate per unit of t, or the polynomial power
+//   --NAME_decay_UNIT       linear: units of t to reach the floor (UNIT is what t counts:
+//                           "episodes", "steps", or "visits" for a tabular learning rate)
 #ifndef GYMRPC_CLIENT_CPP_AGENTS_SCHEDULE_H_
 #define GYMRPC_CLIENT_CPP_AGENTS_SCHEDULE_H_
 
@@ -29,9 +34,9 @@
 
 namespace gymrpc::agents {
 
-enum class ScheduleKind { kConstant, kLinear, kExponential };
+enum class ScheduleKind { kConstant, kLinear, kExponential, kPolynomial };
 
-// "constant", "linear", "exponential".
+// "constant", "linear", "exponential", "polynomial".
 const char* ScheduleKindName(ScheduleKind kind);
 
 struct ScheduleConfig {
@@ -41,11 +46,11 @@ struct ScheduleConfig {
   double initial = 1.0;
   // The floor; must not exceed `initial` unless the schedule is constant.
   double floor = 0.0;
-  // Exponential: the rate per unit of t, >= 0.
+  // Exponential: the rate per unit of t; polynomial: the power. >= 0.
   double decay = 0.0;
   // Linear: the units of t to reach the floor, >= 1.
   int64_t decay_duration = 1;
-  // What t counts ("episodes", "steps"), used in flag names and messages.
+  // What t counts ("episodes", "steps", "visits"), used in flag names and messages.
   std::string unit = "episodes";
 };
 

@@ -99,6 +99,35 @@ TEST(ScheduleTest, MakeRefusesInconsistentSettingsNamingTheFlag) {
   ExpectInvalid({.name = "learning_rate", .floor = INFINITY}, "--learning_rate_min=inf");
 }
 
+TEST(ScheduleTest, PolynomialIsInitialOverOnePlusTToThePowerWithAFloor) {
+  // Power 1: the harmonic step sizes 1, 1/2, 1/3, ... of a running average.
+  const Schedule harmonic =
+      MakeOk({.kind = ScheduleKind::kPolynomial, .initial = 1.0, .decay = 1.0});
+  EXPECT_EQ(harmonic.Value(-3), 1.0);
+  EXPECT_EQ(harmonic.Value(0), 1.0);
+  EXPECT_DOUBLE_EQ(harmonic.Value(1), 0.5);
+  EXPECT_DOUBLE_EQ(harmonic.Value(2), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(harmonic.Value(999), 1e-3);
+  const Schedule root =
+      MakeOk({.kind = ScheduleKind::kPolynomial, .initial = 0.8, .floor = 0.1, .decay = 0.5});
+  EXPECT_DOUBLE_EQ(root.Value(3), 0.4);
+  EXPECT_DOUBLE_EQ(root.Value(15), 0.2);
+  EXPECT_EQ(root.Value(99), 0.1);  // 0.08, floored.
+  EXPECT_DOUBLE_EQ(
+      MakeOk({.kind = ScheduleKind::kPolynomial, .initial = 1.0, .decay = 0.9}).Value(1'000'000),
+      std::pow(1'000'001.0, -0.9));
+  // No power is constant.
+  EXPECT_EQ(MakeOk({.kind = ScheduleKind::kPolynomial, .initial = 0.3}).Value(12'345), 0.3);
+  ExpectInvalid(
+      {.name = "learning_rate", .kind = ScheduleKind::kPolynomial, .initial = 0.1, .floor = 0.5},
+      "--learning_rate_min=0.5 is above --learning_rate=0.1: a polynomial schedule");
+  Hyperparameters h(Values{{"learning_rate_schedule", "polynomial"}, {"learning_rate_decay", "1"}});
+  const ScheduleConfig config = ReadScheduleConfig(h, "learning_rate", {.max_value = 1.0});
+  ASSERT_TRUE(h.Finish().ok()) << h.Finish();
+  EXPECT_EQ(config.kind, ScheduleKind::kPolynomial);
+  EXPECT_EQ(config.decay, 1.0);
+}
+
 TEST(ScheduleTest, ReadsItsFlagsByName) {
   Hyperparameters h(Values{{"epsilon", "0.8"},
                            {"epsilon_min", "0.1"},
@@ -134,7 +163,7 @@ TEST(ScheduleTest, ReadReportsBadValuesThroughFinish) {
   for (const auto& [name, text, needle] :
        std::vector<std::tuple<std::string, std::string, std::string>>{
            {"epsilon", "1.5", "--epsilon=1.5"},
-           {"epsilon_schedule", "cosine", "one of constant, linear, exponential"},
+           {"epsilon_schedule", "cosine", "one of constant, linear, exponential, polynomial"},
            {"epsilon_decay", "-1", "--epsilon_decay=-1"},
            {"epsilon_decay_episodes", "0", "--epsilon_decay_episodes=0"},
            {"epsilon_decay_steps", "10", "unknown hyperparameter --epsilon_decay_steps"},

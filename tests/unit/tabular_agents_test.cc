@@ -136,6 +136,69 @@ TEST(QLearningTest, SchedulesAdvancePerEpisodeAndShowInMetrics) {
             (std::map<std::string, double>{{"temperature", 2.0}, {"learning_rate", 0.1}}));
 }
 
+// With learning_rate_unit=visits the step size follows each pair's own update count, not the
+// episodes: 1 / (1 + n(s, a)) makes Q(s, a) the average of its targets.
+template <typename AgentType>
+void ExpectStepSizesCountVisitsOfEachPair() {
+  const Values per_visit = {{"learning_rate", "1"},
+                            {"learning_rate_unit", "visits"},
+                            {"learning_rate_schedule", "polynomial"},
+                            {"learning_rate_decay", "1"}};
+  auto agent = MakeAgent<AgentType>(Space::Discrete(3), Space::Discrete(2), per_visit);
+  EXPECT_EQ(agent->Metrics().at("learning_rate"), 1.0);
+  for (double reward : {1.0, 2.0, 3.0, 6.0}) {
+    agent->Observe(Step(0, 0, reward, 1, /*terminated=*/true));
+  }
+  EXPECT_DOUBLE_EQ(agent->table()(0, 0), 3.0);  // (1 + 2 + 3 + 6) / 4.
+  EXPECT_EQ(agent->visits(0, 0), 4);
+  // Another pair starts at step size 1.
+  agent->Observe(Step(1, 1, 5.0, 2, /*terminated=*/true));
+  EXPECT_EQ(agent->table()(1, 1), 5.0);
+  EXPECT_EQ(agent->visits(1, 1), 1);
+  EXPECT_EQ(agent->visits(1, 0), 0);
+  // The metric: the mean step size of the episode's updates, 1, 1/2, 1/3, 1/4 and 1.
+  agent->EndEpisode();
+  EXPECT_DOUBLE_EQ(agent->Metrics().at("learning_rate"), (1.0 + 0.5 + 1.0 / 3 + 0.25 + 1.0) / 5);
+  // Episodes without updates change neither the metric nor the step sizes.
+  for (int i = 0; i < 100; ++i) agent->EndEpisode();
+  EXPECT_DOUBLE_EQ(agent->Metrics().at("learning_rate"), (1.0 + 0.5 + 1.0 / 3 + 0.25 + 1.0) / 5);
+  agent->Observe(Step(0, 0, 8.0, 1, /*terminated=*/true));
+  EXPECT_DOUBLE_EQ(agent->table()(0, 0), 4.0);  // 3 + (8 - 3) / 5.
+
+  // A file holds no counts: a loaded agent counts from 0 again.
+  const std::string path = TempPath("per_visit");
+  ASSERT_TRUE(agent->Save(path).ok());
+  auto loaded = MakeAgent<AgentType>(Space::Discrete(3), Space::Discrete(2), per_visit);
+  ASSERT_TRUE(loaded->Load(path).ok());
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded->table(), agent->table());
+  EXPECT_EQ(loaded->visits(0, 0), 0);
+  loaded->Observe(Step(0, 0, 10.0, 1, /*terminated=*/true));
+  EXPECT_EQ(loaded->table()(0, 0), 10.0);
+
+  // A linear schedule over visits reads learning_rate_decay_visits.
+  auto linear = MakeAgent<AgentType>(Space::Discrete(3), Space::Discrete(2),
+                                     {{"learning_rate", "1"},
+                                      {"learning_rate_min", "0.5"},
+                                      {"learning_rate_unit", "visits"},
+                                      {"learning_rate_schedule", "linear"},
+                                      {"learning_rate_decay_visits", "2"}});
+  for (int i = 0; i < 4; ++i) linear->Observe(Step(2, 0, 8.0, 0, /*terminated=*/true));
+  EXPECT_EQ(linear->table()(2, 0), 8.0);  // Step sizes 1, 0.75, 0.5, 0.5 toward 8.
+  linear->EndEpisode();
+  EXPECT_DOUBLE_EQ(linear->Metrics().at("learning_rate"), (1.0 + 0.75 + 0.5 + 0.5) / 4);
+
+  // Counting episodes (the default), nothing is counted.
+  auto per_episode = MakeAgent<AgentType>(Space::Discrete(3), Space::Discrete(2), kHandValues);
+  per_episode->Observe(Step(0, 0, 1.0, 1, /*terminated=*/true));
+  EXPECT_EQ(per_episode->visits(0, 0), 0);
+}
+
+TEST(TabularAgentsTest, StepSizesCanCountVisitsOfEachPair) {
+  ExpectStepSizesCountVisitsOfEachPair<QLearningAgent>();
+  ExpectStepSizesCountVisitsOfEachPair<SarsaAgent>();
+}
+
 // Sets Q(1, .) = {10, 0}, explores uniformly (epsilon 1), and learns from 0 --a=0, r=0--> 1
 // 400 times, each time checking the update against the action the agent then takes in state 1.
 // Returns how many updates used Q(1, taken action); the taken actions are counted in `taken`.
@@ -278,6 +341,9 @@ TEST(TabularAgentsTest, MakeReportsBadHyperparameters) {
   expect_error({{"discount", "abc"}}, "--discount=abc");
   expect_error({{"epsilon", "0.01"}}, "--epsilon_min=0.05 is above --epsilon=0.01");
   expect_error({{"observation_bins", "4"}}, "unknown hyperparameter --observation_bins");
+  expect_error({{"learning_rate_unit", "steps"}}, "--learning_rate_unit=steps");
+  expect_error({{"learning_rate_unit", "visits"}, {"learning_rate_decay_episodes", "10"}},
+               "unknown hyperparameter --learning_rate_decay_episodes");
   expect_error({{"observation_bins", "100"}}, "use fewer observation_bins",
                Space::Box(-1.0, 1.0, {6}));
   // A constant schedule ignores the floor.
