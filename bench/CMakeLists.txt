@@ -12,30 +12,60 @@ gymrpc_set_warnings(nn_bench)
 
 # Figures measured against a baseline taken in the same run: percentiles, interleaving, the raw
 # TCP ping-pong, and the JSON every figure is printed as.
-add_library(gymrpc_bench_support figure.cc interleave.cc percentiles.cc tcp_ping_pong.cc)
+add_library(gymrpc_bench_support figure.cc interleave.cc percentiles.cc print_figures.cc
+                                 resident_memory.cc tcp_ping_pong.cc)
 target_include_directories(gymrpc_bench_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gymrpc_bench_support PUBLIC absl::status absl::statusor absl::strings
                                                   absl::str_format Threads::Threads)
 gymrpc_set_warnings(gymrpc_bench_support)
 
-# wire_latency_bench starts the real server through the integration tests' ServerProcess
+# The figure benches start the real server through the integration tests' ServerProcess
 # (tests/integration), which exists only when the tests are built.
 if(NOT GYMRPC_BUILD_TESTS)
-  message(STATUS "GYMRPC_BUILD_TESTS is off: wire_latency_bench is not built")
+  message(STATUS "GYMRPC_BUILD_TESTS is off: the figure benches are not built")
   return()
 endif()
-add_executable(wire_latency_bench wire_latency_bench.cc wire_figures.cc)
-target_link_libraries(wire_latency_bench PRIVATE gymrpc_bench_support gymrpc_client
-                                                 gymrpc_server_process gflags)
+add_library(gymrpc_bench_server bench_server.cc)
+target_link_libraries(gymrpc_bench_server PUBLIC gymrpc_server_process absl::status
+                                                 absl::statusor absl::strings)
+gymrpc_set_warnings(gymrpc_bench_server)
+
+add_executable(wire_latency_bench wire_latency_bench.cc remote_step_probe.cc wire_figures.cc)
+target_link_libraries(wire_latency_bench PRIVATE gymrpc_bench_support gymrpc_bench_server
+                                                 gymrpc_client gflags)
 gymrpc_set_warnings(wire_latency_bench)
 
-# A smoke test, in the normal suite (label `bench`; `ctest -LE bench` leaves it out): a tiny
-# run must print one valid JSON object per figure with every key. The top level enables
-# testing only after this directory, hence enable_testing() here.
+add_executable(server_memory_bench server_memory_bench.cc memory_figures.cc)
+target_link_libraries(server_memory_bench PRIVATE gymrpc_bench_support gymrpc_bench_server
+                                                  gymrpc_client gflags)
+gymrpc_set_warnings(server_memory_bench)
+
+# The in-process side trains on tests/unit/test_envs.h's adapter of envs::Env.
+add_executable(training_throughput_bench training_throughput_bench.cc training_figures.cc)
+target_link_libraries(training_throughput_bench PRIVATE gymrpc_bench_support
+                                                        gymrpc_bench_server gymrpc_train
+                                                        gymrpc_physics gflags)
+gymrpc_set_warnings(training_throughput_bench)
+
+# Smoke tests, in the normal suite (label `bench`; `ctest -LE bench` leaves them out): a tiny
+# run of each figure bench must print one valid JSON object per figure with every key, and the
+# figures named. The top level enables testing only after this directory, hence
+# enable_testing() here.
 if(GYMRPC_SYSTEM_PYTHON)
   enable_testing()
+  set(smoke ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.py)
   add_test(NAME bench.wire_latency_smoke
-           COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.py
+           COMMAND ${smoke} --expect=unary_step/CartPole-v1 --expect=streaming_step/CartPole-v1
+                   --expect=streaming_vs_unary_step/CartPole-v1
                    $<TARGET_FILE:wire_latency_bench> --samples=200 --warmup=20 --block=50)
-  set_tests_properties(bench.wire_latency_smoke PROPERTIES LABELS bench TIMEOUT 60)
+  add_test(NAME bench.server_memory_smoke
+           COMMAND ${smoke} --expect=server_memory/Taxi-v3 --expect=server_memory/Elevator-v0
+                   --expect=server_memory/make_close_leak/CartPole-v1
+                   $<TARGET_FILE:server_memory_bench> --envs=20 --bullet_envs=2 --cycles=40
+                   --first_cycles=10)
+  add_test(NAME bench.training_throughput_smoke
+           COMMAND ${smoke} --expect=training_throughput/dqn_CartPole-v1
+                   $<TARGET_FILE:training_throughput_bench> --steps=300 --runs=1)
+  set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke
+                       bench.training_throughput_smoke PROPERTIES LABELS bench TIMEOUT 60)
 endif()

@@ -23,11 +23,16 @@ std::string JsonString(const std::string& text) {
   return out + "\"";
 }
 
-// Three decimals: nanoseconds for times in microseconds; JSON has no NaN or infinity, and none
-// can arise here (ratios guard against a zero baseline).
-std::string JsonNumber(double value) { return absl::StrFormat("%.3f", value); }
+// Seven significant digits: nanoseconds for times up to 10 ms, KiB up to 10 GB, and the small
+// ratios of memory figures (KiB per environment against a whole server). JSON has no NaN or
+// infinity, and none can arise here (ratios guard against a zero baseline).
+std::string JsonNumber(double value) { return absl::StrFormat("%.7g", value); }
+
+std::string JsonBool(bool value) { return value ? "true" : "false"; }
 
 }  // namespace
+
+Percentiles SingleValue(double value) { return {.p50 = value, .p99 = value}; }
 
 double RatioP50(const Figure& figure) { return Ratio(figure.value.p50, figure.baseline_value.p50); }
 
@@ -42,7 +47,9 @@ std::string FigureToJson(const Figure& figure) {
       ", \"ratio_p50\": ", JsonNumber(RatioP50(figure)),
       ", \"ratio_p99\": ", JsonNumber(RatioP99(figure)), ", \"samples\": ", figure.samples,
       ", \"baseline\": ", JsonString(figure.baseline), ", \"target_ratio_p50\": ",
-      figure.target_ratio_p50 ? JsonNumber(*figure.target_ratio_p50) : "null", "}");
+      figure.target_ratio_p50 ? JsonNumber(*figure.target_ratio_p50) : "null",
+      ", \"higher_is_better\": ", JsonBool(figure.higher_is_better),
+      ", \"single_value\": ", JsonBool(figure.single_value), "}");
 }
 
 }  // namespace gymrpc::bench

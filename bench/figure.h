@@ -5,12 +5,15 @@
 // Markdown table is bench/report.py's, from these lines).
 //
 // JSON, one object per line (the schema scripts/bench and bench/report.py read):
-//   {"name": "unary_step/CartPole-v1", "unit": "us", "p50": 88.528, "p99": 2436.762,
-//    "baseline_p50": 13.265, "baseline_p99": 66.285, "ratio_p50": 6.674, "ratio_p99": 36.762,
-//    "samples": 20000, "baseline": "raw TCP round trip on loopback, 41 B out, 36 B back",
-//    "target_ratio_p50": 2.000}
-// "samples" counts the timed calls of each side; "target_ratio_p50" is null when the figure has
-// no target.
+//   {"name": "unary_step/CartPole-v1", "unit": "us", "p50": 95.711, "p99": 284.649,
+//    "baseline_p50": 13.626, "baseline_p99": 761.211, "ratio_p50": 7.024145,
+//    "ratio_p99": 0.3739423, "samples": 20000,
+//    "baseline": "raw TCP round trip on loopback, 41 B out, 36 B back",
+//    "target_ratio_p50": 2, "higher_is_better": false, "single_value": false}
+// "samples" counts the timed calls of each side (or what the figure's function says it counts);
+// "target_ratio_p50" is null when the figure has no target. A figure with higher_is_better (a
+// rate) meets its target when ratio_p50 is at least the target, not at most; a single_value
+// figure is one measurement a side (a memory size), so p50 and p99 are both that measurement.
 #ifndef GYMRPC_BENCH_FIGURE_H_
 #define GYMRPC_BENCH_FIGURE_H_
 
@@ -32,9 +35,16 @@ struct Figure {
   std::string baseline;
   Percentiles baseline_value;
   int64_t samples = 0;
-  // The figure meets its target when ratio_p50 is at most this.
+  // The figure meets its target when ratio_p50 is at most this (at least, for higher_is_better).
   std::optional<double> target_ratio_p50;
+  // A rate (steps per second) rather than a cost (time, memory).
+  bool higher_is_better = false;
+  // One measurement a side: value.p50 == value.p99, and the table shows one row.
+  bool single_value = false;
 };
+
+// A single_value figure's percentiles: `value` as both.
+Percentiles SingleValue(double value);
 
 // value / baseline_value (0 when the baseline is 0).
 double RatioP50(const Figure& figure);

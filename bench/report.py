@@ -14,9 +14,9 @@ import os
 import sys
 
 # Every figure line has these; bench/figure.h documents them.
-FIGURE_KEYS = ("name", "unit", "p50", "p99", "baseline_p50", "baseline_p99", "ratio_p50",
-               "ratio_p99", "samples")
-NUMBER_KEYS = FIGURE_KEYS[2:]
+NUMBER_KEYS = ("p50", "p99", "baseline_p50", "baseline_p99", "ratio_p50", "ratio_p99", "samples")
+BOOL_KEYS = ("higher_is_better", "single_value")
+FIGURE_KEYS = ("name", "unit") + NUMBER_KEYS + BOOL_KEYS
 
 
 def parse_figures(text):
@@ -37,6 +37,9 @@ def parse_figures(text):
         for key in NUMBER_KEYS:
             if not isinstance(figure[key], (int, float)) or isinstance(figure[key], bool):
                 raise ValueError(f"line {number}: {key} is not a number: {line!r}")
+        for key in BOOL_KEYS:
+            if not isinstance(figure[key], bool):
+                raise ValueError(f"line {number}: {key} is not true or false: {line!r}")
         figures.append(figure)
     return figures
 
@@ -80,6 +83,21 @@ def show(value, unit):
     return f"{value:.{digits}f} {unit}"
 
 
+def show_ratio(ratio):
+    # Memory per environment against a whole server is a small fraction: keep its digits.
+    return f"{ratio:.2f}x" if abs(ratio) >= 0.1 else f"{ratio:.2g}x"
+
+
+def goal(figure, ratio):
+    """The target column: "≤ 2x: met", "≥ 0.8x: missed", or a dash without a target."""
+    target = figure.get("target_ratio_p50")
+    if target is None:
+        return "—"
+    if figure["higher_is_better"]:
+        return f"≥ {target:g}x: {'met' if ratio >= target else 'missed'}"
+    return f"≤ {target:g}x: {'met' if ratio <= target else 'missed'}"
+
+
 def markdown(report):
     lines = [
         f"{report['date']}, {report['machine']}, load average {report['load_average']}",
@@ -89,16 +107,17 @@ def markdown(report):
     ]
     notes = []
     for figure in report["figures"]:
-        target = figure.get("target_ratio_p50")
-        for stat in ("p50", "p99"):
+        # A single value is its own p50 and p99: one row, without the suffix.
+        stats = ("p50",) if figure["single_value"] else ("p50", "p99")
+        for stat in stats:
             ratio = figure[f"ratio_{stat}"]
-            goal = "—"
-            if stat == "p50" and target is not None:
-                goal = f"≤ {target:g}x: {'met' if ratio <= target else 'missed'}"
-            lines.append(f"| {figure['name']} {stat} | {show(figure[stat], figure['unit'])} | "
-                         f"{show(figure[f'baseline_{stat}'], figure['unit'])} | {ratio:.2f}x | "
-                         f"{goal} |")
-        notes.append(f"- {figure['name']}: {figure['samples']} samples a side; baseline: "
+            label = figure["name"] if figure["single_value"] else f"{figure['name']} {stat}"
+            target = goal(figure, ratio) if stat == "p50" else "—"
+            lines.append(f"| {label} | {show(figure[stat], figure['unit'])} | "
+                         f"{show(figure[f'baseline_{stat}'], figure['unit'])} | "
+                         f"{show_ratio(ratio)} | {target} |")
+        samples = "" if figure["single_value"] else f"{figure['samples']} samples a side; "
+        notes.append(f"- {figure['name']}: {samples}baseline: "
                      f"{figure.get('baseline', 'not described')}")
     for step in report["env_step"]:
         lines.append(f"| {step['name']} (in-process, CPU time) | "

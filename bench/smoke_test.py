@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Smoke test of a figure bench (ctest bench.wire_latency_smoke): runs it with the arguments
-given, and checks that it exits 0 and prints at least one figure, each a valid JSON object with
-every key of bench/figure.h's schema and sane values. Asserts nothing about time.
+"""Smoke test of a figure bench (ctest bench.*_smoke): runs it with the arguments given, and
+checks that it exits 0 and prints at least one figure, each a valid JSON object with every key
+of bench/figure.h's schema and sane values, and every figure named with --expect. Asserts
+nothing about time or memory.
 
-    smoke_test.py build/bench/wire_latency_bench --samples=200 --warmup=20 --block=50
+    smoke_test.py [--expect=NAME ...] build/bench/wire_latency_bench --samples=200 --block=50
 """
 
 import os
@@ -14,8 +15,29 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report  # noqa: E402  (after the path)
 
 
+def check(figure):
+    """None, or what is wrong with the figure's values."""
+    for side in ("", "baseline_"):
+        p50, p99 = figure[f"{side}p50"], figure[f"{side}p99"]
+        if figure["single_value"]:
+            # One measurement a side; a memory difference may be 0, the baseline may not.
+            if p50 != p99 or (side and p50 <= 0):
+                return f"expected {side}p50 == {side}p99{' > 0' if side else ''}"
+        elif figure["higher_is_better"]:
+            # A rate's slow tail is its low end.
+            if not 0 < p99 <= p50:
+                return f"expected 0 < {side}p99 <= {side}p50"
+        elif not 0 < p50 <= p99:
+            return f"expected 0 < {side}p50 <= {side}p99"
+    if figure["samples"] <= 0:
+        return "no samples"
+    return None
+
+
 def main():
-    command = sys.argv[1:]
+    args = sys.argv[1:]
+    expected = [arg[len("--expect="):] for arg in args if arg.startswith("--expect=")]
+    command = [arg for arg in args if not arg.startswith("--expect=")]
     run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          timeout=50, check=False)
     if run.returncode != 0:
@@ -29,12 +51,13 @@ def main():
     names = [figure["name"] for figure in figures]
     if len(set(names)) != len(names):
         sys.exit(f"figure names repeat: {names}")
+    missing = [name for name in expected if name not in names]
+    if missing:
+        sys.exit(f"figures missing: {missing}; printed: {names}")
     for figure in figures:
-        for side in ("", "baseline_"):
-            if not 0 < figure[f"{side}p50"] <= figure[f"{side}p99"]:
-                sys.exit(f"{figure['name']}: expected 0 < {side}p50 <= {side}p99: {figure}")
-        if figure["samples"] <= 0:
-            sys.exit(f"{figure['name']}: no samples: {figure}")
+        problem = check(figure)
+        if problem:
+            sys.exit(f"{figure['name']}: {problem}: {figure}")
     sys.stdout.write(run.stdout)
 
 

@@ -1,92 +1,72 @@
 #include "bench/wire_figures.h"
 
-#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <utility>
-#include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client_cpp/remote_env.h"
-#include "common/rng.h"
+#include "bench/remote_step_probe.h"
 #include "common/status_macros.h"
-#include "gymrpc/v1/env_service.pb.h"
-#include "wire/convert.h"
 
 namespace gymrpc::bench {
 namespace {
 
-constexpr uint64_t kSeed = 42;
-// Actions are drawn before timing and used in turn, so sampling is not timed.
-constexpr size_t kNumActions = 4096;
+Figure TimeFigure(std::string name, InterleavedSamples samples, std::string baseline,
+                  std::optional<double> target_ratio_p50) {
+  const int64_t count = static_cast<int64_t>(samples.subject_us.size());
+  return Figure{
+      .name = std::move(name),
+      .unit = "us",
+      .value = ComputePercentiles(std::move(samples.subject_us)),
+      .baseline = std::move(baseline),
+      .baseline_value = ComputePercentiles(std::move(samples.baseline_us)),
+      .samples = count,
+      .target_ratio_p50 = target_ratio_p50,
+  };
+}
 
-// The StepRequest and StepResponse RemoteEnv::Step exchanges for `action` and `result`, as
-// serialized protobuf (gRPC's own framing and headers come on top, on both sides).
-struct StepMessageSizes {
-  size_t request_bytes;
-  size_t response_bytes;
-};
-
-StepMessageSizes MeasureStepMessages(const client::RemoteEnv& env, const Tensor& action,
-                                     const StepResult& result) {
-  v1::StepRequest request;
-  request.set_handle(env.handle());
-  wire::TensorToProto(action, request.mutable_action());
-  v1::StepResponse response;
-  wire::TensorToProto(result.observation, response.mutable_observation());
-  response.set_reward(result.reward);
-  response.set_terminated(result.terminated);
-  response.set_truncated(result.truncated);
-  wire::StructToProto(result.info, response.mutable_info());
-  return {request.ByteSizeLong(), response.ByteSizeLong()};
+// `kind` Step (named "<kind>_step/<env_id>") against a raw round trip of its messages' sizes.
+absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::string& env_id,
+                                            const std::string& kind,
+                                            const client::MakeOptions& options,
+                                            double target_ratio_p50) {
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> step,
+                   RemoteStepProbe::Make(bench.server_target, env_id, options));
+  const size_t out = step->request_bytes();
+  const size_t back = step->response_bytes();
+  const Probe round_trip{.run = [&] { return bench.ping_pong->RoundTrip(out, back); }};
+  ASSIGN_OR_RETURN(InterleavedSamples samples,
+                   MeasureInterleaved(step->probe(), round_trip, bench.options));
+  RETURN_IF_ERROR(step->Close());
+  return TimeFigure(
+      absl::StrCat(kind, "_step/", env_id), std::move(samples),
+      absl::StrCat("raw TCP round trip on loopback, ", out, " B out, ", back, " B back"),
+      target_ratio_p50);
 }
 
 }  // namespace
 
 absl::StatusOr<Figure> UnaryStepFigure(const WireBench& bench, const std::string& env_id) {
-  ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> env,
-                   client::RemoteEnv::Make(bench.server_target, env_id));
-  Rng rng(kSeed);
-  std::vector<Tensor> actions;
-  actions.reserve(kNumActions);
-  for (size_t i = 0; i < kNumActions; ++i) actions.push_back(env->action_space().Sample(rng));
+  return StepAgainstRoundTrip(bench, env_id, "unary", {.streaming = false}, 2.0);
+}
 
-  RETURN_IF_ERROR(env->Reset(kSeed).status());
-  ASSIGN_OR_RETURN(StepResult first, env->Step(actions[0]));
-  const StepMessageSizes sizes = MeasureStepMessages(*env, actions[0], first);
+absl::StatusOr<Figure> StreamingStepFigure(const WireBench& bench, const std::string& env_id) {
+  return StepAgainstRoundTrip(bench, env_id, "streaming", {.streaming = true}, 1.3);
+}
 
-  size_t next_action = 1;
-  bool episode_over = first.terminated || first.truncated;
-  const Probe step{
-      .prepare = [&]() -> absl::Status {
-        if (!episode_over) return absl::OkStatus();
-        episode_over = false;
-        return env->Reset().status();
-      },
-      .run = [&]() -> absl::Status {
-        ASSIGN_OR_RETURN(StepResult result, env->Step(actions[next_action]));
-        next_action = (next_action + 1) % kNumActions;
-        episode_over = result.terminated || result.truncated;
-        return absl::OkStatus();
-      },
-  };
-  const Probe round_trip{
-      .run = [&] { return bench.ping_pong->RoundTrip(sizes.request_bytes, sizes.response_bytes); },
-  };
-  ASSIGN_OR_RETURN(InterleavedSamples samples, MeasureInterleaved(step, round_trip, bench.options));
-  RETURN_IF_ERROR(env->Close());
-
-  const int64_t count = static_cast<int64_t>(samples.subject_us.size());
-  return Figure{
-      .name = absl::StrCat("unary_step/", env_id),
-      .unit = "us",
-      .value = ComputePercentiles(std::move(samples.subject_us)),
-      .baseline = absl::StrCat("raw TCP round trip on loopback, ", sizes.request_bytes, " B out, ",
-                               sizes.response_bytes, " B back"),
-      .baseline_value = ComputePercentiles(std::move(samples.baseline_us)),
-      .samples = count,
-      .target_ratio_p50 = 2.0,
-  };
+absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,
+                                                  const std::string& env_id) {
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> streaming,
+                   RemoteStepProbe::Make(bench.server_target, env_id, {.streaming = true}));
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> unary,
+                   RemoteStepProbe::Make(bench.server_target, env_id, {.streaming = false}));
+  ASSIGN_OR_RETURN(InterleavedSamples samples,
+                   MeasureInterleaved(streaming->probe(), unary->probe(), bench.options));
+  RETURN_IF_ERROR(streaming->Close());
+  RETURN_IF_ERROR(unary->Close());
+  return TimeFigure(absl::StrCat("streaming_vs_unary_step/", env_id), std::move(samples),
+                    "unary Step through RemoteEnv, same environment and actions", std::nullopt);
 }
 
 }  // namespace gymrpc::bench

@@ -1,7 +1,7 @@
 // The figures of wire_latency_bench, one function each: what a call costs over the wire, next
-// to a raw TCP round trip of the same sizes measured in the same run. A new figure (streaming
-// step, vector step with N copies, ...) is one more function of this shape, added to the list in
-// wire_latency_bench.cc.
+// to a baseline measured in the same run (a raw TCP round trip of the same sizes, or another way
+// of making the call). A new figure (vector step with N copies, ...) is one more function of
+// this shape, added to the list in wire_latency_bench.cc.
 #ifndef GYMRPC_BENCH_WIRE_FIGURES_H_
 #define GYMRPC_BENCH_WIRE_FIGURES_H_
 
@@ -28,6 +28,15 @@ struct WireBench {
 // round trip carrying the serialized StepRequest's size out and the StepResponse's back.
 // Target: p50 at most 2x the raw round trip.
 absl::StatusOr<Figure> UnaryStepFigure(const WireBench& bench, const std::string& env_id);
+
+// The same Step with MakeOptions::streaming (one Session stream, no call setup per step),
+// against a raw round trip of the SessionRequest's and SessionResponse's sizes. Target: p50 at
+// most 1.3x the raw round trip.
+absl::StatusOr<Figure> StreamingStepFigure(const WireBench& bench, const std::string& env_id);
+
+// Streaming Step against unary Step, each on its own `env_id`: what the stream saves. No target.
+absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,
+                                                  const std::string& env_id);
 
 }  // namespace gymrpc::bench
 

@@ -1,0 +1,132 @@
+#include "bench/training_figures.h"
+
+#include <memory>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "bench/interleave.h"
+#include "client_cpp/agents/make_agent.h"
+#include "client_cpp/remote_env.h"
+#include "client_cpp/train/loop.h"
+#include "common/status_macros.h"
+#include "envs/physics/register_physics.h"
+#include "envs/registry.h"
+#include "envs/toy_text/register_toy_text.h"
+#include "tests/unit/test_envs.h"
+
+namespace gymrpc::bench {
+namespace {
+
+constexpr uint64_t kSeed = 0;
+
+// learning_test.cc's DQN on CartPole: Stable-Baselines3 zoo's settings, a 64-64 network.
+agents::Hyperparameters DqnSettings() {
+  return agents::Hyperparameters({{"hidden", "64,64"},
+                                  {"learning_rate", "2.3e-3"},
+                                  {"batch_size", "64"},
+                                  {"learning_starts", "1000"},
+                                  {"target_update_interval", "10"},
+                                  {"train_frequency", "256"},
+                                  {"gradient_steps", "128"},
+                                  {"epsilon_decay_steps", "8000"},
+                                  {"epsilon_min", "0.04"}});
+}
+
+// One side of the figure: a training run per timed call, on a training and an evaluation
+// environment of that side, with a fresh agent made untimed before each.
+class TrainingRuns {
+ public:
+  TrainingRuns(std::unique_ptr<client::Env> env, std::unique_ptr<client::Env> eval_env,
+               int64_t steps)
+      : env_(std::move(env)), eval_env_(std::move(eval_env)), steps_(steps) {}
+
+  // Refers to this object, which must outlive it.
+  Probe probe() {
+    return Probe{
+        .prepare = [this]() -> absl::Status {
+          agents::Hyperparameters settings = DqnSettings();
+          ASSIGN_OR_RETURN(agent_, agents::MakeAgent("dqn", env_->observation_space(),
+                                                     env_->action_space(), settings, kSeed));
+          return absl::OkStatus();
+        },
+        .run = [this]() -> absl::Status {
+          ASSIGN_OR_RETURN(train::TrainingResult result,
+                           train::Train(*env_, *eval_env_, *agent_,
+                                        {.max_steps = steps_, .seed = kSeed, .eval_episodes = 1}));
+          const std::vector<int64_t>& lengths = result.final_evaluation.lengths;
+          steps_taken_.push_back(result.steps +
+                                 std::accumulate(lengths.begin(), lengths.end(), int64_t{0}));
+          return absl::OkStatus();
+        },
+    };
+  }
+
+  // The env-steps of each run, in order (there is no warm-up: every run is timed).
+  const std::vector<int64_t>& steps_taken() const { return steps_taken_; }
+
+  absl::Status Close() {
+    RETURN_IF_ERROR(env_->Close());
+    return eval_env_->Close();
+  }
+
+ private:
+  std::unique_ptr<client::Env> env_;
+  std::unique_ptr<client::Env> eval_env_;
+  int64_t steps_;
+  std::unique_ptr<agents::Agent> agent_;
+  std::vector<int64_t> steps_taken_;
+};
+
+absl::StatusOr<std::unique_ptr<client::Env>> MakeInProcess(const envs::Registry& registry,
+                                                           const std::string& env_id) {
+  ASSIGN_OR_RETURN(std::unique_ptr<envs::Env> env, registry.Make(env_id));
+  return std::make_unique<testing::InProcessEnv>(std::move(env));
+}
+
+// Steps per second from each run's time and steps: p50 at the median time per step, p99 at
+// the 99th-percentile one (the slow tail of a rate is its low end).
+Percentiles Rates(const std::vector<double>& run_us, const std::vector<int64_t>& steps) {
+  std::vector<double> us_per_step;
+  for (size_t i = 0; i < run_us.size(); ++i) us_per_step.push_back(run_us[i] / steps[i]);
+  const Percentiles time = ComputePercentiles(std::move(us_per_step));
+  return {.p50 = 1e6 / time.p50, .p99 = 1e6 / time.p99};
+}
+
+}  // namespace
+
+absl::StatusOr<Figure> DqnTrainingThroughputFigure(const TrainingBench& bench,
+                                                   const std::string& env_id) {
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> remote,
+                   client::RemoteEnv::Make(bench.server_target, env_id));
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> remote_eval,
+                   client::RemoteEnv::Make(bench.server_target, env_id));
+  envs::Registry registry;
+  RETURN_IF_ERROR(envs::RegisterToyTextEnvs(registry));
+  RETURN_IF_ERROR(envs::RegisterPhysicsEnvs(registry));
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> local, MakeInProcess(registry, env_id));
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> local_eval, MakeInProcess(registry, env_id));
+
+  TrainingRuns wire(std::move(remote), std::move(remote_eval), bench.steps);
+  TrainingRuns in_process(std::move(local), std::move(local_eval), bench.steps);
+  ASSIGN_OR_RETURN(InterleavedSamples samples,
+                   MeasureInterleaved(wire.probe(), in_process.probe(),
+                                      {.warmup = 0, .samples = bench.runs, .block = 1}));
+  RETURN_IF_ERROR(wire.Close());
+  RETURN_IF_ERROR(in_process.Close());
+
+  return Figure{
+      .name = absl::StrCat("training_throughput/dqn_", env_id),
+      .unit = "steps/s",
+      .value = Rates(samples.subject_us, wire.steps_taken()),
+      .baseline = absl::StrCat("the same DQN training, ", bench.steps,
+                               " steps and one evaluation episode, environment in-process"),
+      .baseline_value = Rates(samples.baseline_us, in_process.steps_taken()),
+      .samples = bench.runs,
+      .target_ratio_p50 = 0.8,
+      .higher_is_better = true,
+  };
+}
+
+}  // namespace gymrpc::bench
