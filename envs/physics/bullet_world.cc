@@ -3,9 +3,25 @@
 #include <cmath>
 
 namespace gymrpc::envs {
+namespace {
+
+// Bullet's default collision configuration preallocates pools of 4,096 contact manifolds and
+// 4,096 collision algorithms, about 7 MB per world, although our worlds hold a few bodies with
+// at most a handful of contacts: a server full of CartPoles would need gigabytes. Small pools
+// suffice, and Bullet falls back to the heap if one ever runs out.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 16;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+  return info;
+}
+
+}  // namespace
 
 BulletWorld::BulletWorld(double gravity, double internal_time_step)
-    : internal_time_step_(internal_time_step), dispatcher_(&collision_configuration_) {
+    : internal_time_step_(internal_time_step),
+      collision_configuration_(SmallPools()),
+      dispatcher_(&collision_configuration_) {
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher_, &broadphase_, &solver_,
                                                       &collision_configuration_);
   world_->setGravity(btVector3(0, 0, -gravity));
