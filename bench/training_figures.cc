@@ -1,13 +1,18 @@
 #include "bench/training_figures.h"
 
+#include <cstdlib>
+#include <iostream>
+#include <map>
 #include <memory>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "bench/interleave.h"
 #include "client_cpp/agents/make_agent.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
 #include "common/status_macros.h"
@@ -21,17 +26,15 @@ namespace {
 
 constexpr uint64_t kSeed = 0;
 
-// learning_test.cc's DQN on CartPole: Stable-Baselines3 zoo's settings, a 64-64 network.
+// The DQN on CartPole of the learning tests (tuned_hyperparameters.h).
 agents::Hyperparameters DqnSettings() {
-  return agents::Hyperparameters({{"hidden", "64,64"},
-                                  {"learning_rate", "2.3e-3"},
-                                  {"batch_size", "64"},
-                                  {"learning_starts", "1000"},
-                                  {"target_update_interval", "10"},
-                                  {"train_frequency", "256"},
-                                  {"gradient_steps", "128"},
-                                  {"epsilon_decay_steps", "8000"},
-                                  {"epsilon_min", "0.04"}});
+  absl::StatusOr<std::map<std::string, std::string>> tuned =
+      agents::TunedHyperparameters("dqn", "CartPole-v1");
+  if (!tuned.ok()) {  // The table is constant: a programming error.
+    std::cerr << tuned.status() << "\n";
+    std::abort();
+  }
+  return agents::Hyperparameters(*tuned);
 }
 
 // One side of the figure: a training run per timed call, on a training and an evaluation

@@ -19,6 +19,7 @@ add_library(gymrpc_agents
   agents/exploration.cc
   agents/hyperparameters.cc
   agents/make_agent.cc
+  agents/tuned_hyperparameters.cc
   agents/observation_encoder.cc
   agents/planning.cc
   agents/q_learning.cc

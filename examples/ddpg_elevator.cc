@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "client_cpp/agents/make_agent.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
@@ -64,11 +65,13 @@ int main(int argc, char** argv) {
   // The observation mixes metres of shaft (0 to 12), constant torque limits (+-50) and a gear
   // ratio (20) with velocities near 1; observation_scaling=bounds maps each bounded element
   // onto [-1, 1] (constants to 0) so that none of them dominates the networks' inputs.
-  gymrpc::agents::Hyperparameters hyperparameters({{"observation_scaling", "bounds"},
-                                                   {"hidden", "64,64"},
-                                                   {"discount", "0.98"},
-                                                   {"batch_size", "128"},
-                                                   {"noise_sigma", "0.1"}});
+  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  auto tuned = gymrpc::agents::TunedHyperparameters("ddpg", "Elevator-v0");
+  if (!tuned.ok()) {
+    std::cerr << tuned.status() << "\n";
+    return 1;
+  }
+  gymrpc::agents::Hyperparameters hyperparameters(*tuned);
   auto agent = gymrpc::agents::MakeAgent("ddpg", (*env)->observation_space(),
                                          (*env)->action_space(), hyperparameters, FLAGS_seed);
   if (!agent.ok()) {

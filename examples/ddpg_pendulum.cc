@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "client_cpp/agents/make_agent.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
@@ -29,11 +30,13 @@ int main(int argc, char** argv) {
   // step, so a discount of 0.98 (a horizon of about 50 steps, a quarter of an episode) is
   // enough; Gaussian noise of 0.1 (of half the torque range) explores around the actor once
   // 1,000 random steps have filled the replay buffer.
-  gymrpc::agents::Hyperparameters hyperparameters({{"hidden", "64,64"},
-                                                   {"discount", "0.98"},
-                                                   {"learning_starts", "1000"},
-                                                   {"batch_size", "128"},
-                                                   {"noise_sigma", "0.1"}});
+  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  auto tuned = gymrpc::agents::TunedHyperparameters("ddpg", "Pendulum-v1");
+  if (!tuned.ok()) {
+    std::cerr << tuned.status() << "\n";
+    return 1;
+  }
+  gymrpc::agents::Hyperparameters hyperparameters(*tuned);
   auto agent = gymrpc::agents::MakeAgent("ddpg", (*env)->observation_space(),
                                          (*env)->action_space(), hyperparameters, FLAGS_seed);
   if (!agent.ok()) {

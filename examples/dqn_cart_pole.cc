@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "client_cpp/agents/make_agent.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
@@ -29,15 +30,13 @@ int main(int argc, char** argv) {
   // rest): random actions for the first 1,000 steps fill the replay buffer, then bursts of 128
   // updates every 256 steps, a target network copied every 10 steps, and epsilon down to 0.04
   // over 8,000 steps.
-  gymrpc::agents::Hyperparameters hyperparameters({{"hidden", "64,64"},
-                                                   {"learning_rate", "2.3e-3"},
-                                                   {"batch_size", "64"},
-                                                   {"learning_starts", "1000"},
-                                                   {"target_update_interval", "10"},
-                                                   {"train_frequency", "256"},
-                                                   {"gradient_steps", "128"},
-                                                   {"epsilon_decay_steps", "8000"},
-                                                   {"epsilon_min", "0.04"}});
+  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  auto tuned = gymrpc::agents::TunedHyperparameters("dqn", "CartPole-v1");
+  if (!tuned.ok()) {
+    std::cerr << tuned.status() << "\n";
+    return 1;
+  }
+  gymrpc::agents::Hyperparameters hyperparameters(*tuned);
   auto agent = gymrpc::agents::MakeAgent("dqn", (*env)->observation_space(), (*env)->action_space(),
                                          hyperparameters, FLAGS_seed);
   if (!agent.ok()) {

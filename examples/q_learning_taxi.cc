@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "client_cpp/agents/make_agent.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
@@ -27,11 +28,13 @@ int main(int argc, char** argv) {
 
   // The article's settings: learning rate 0.5, discount 0.95, epsilon decayed linearly from 1
   // (kept above 0.1, so that every action keeps being tried now and then).
-  gymrpc::agents::Hyperparameters hyperparameters({{"learning_rate", "0.5"},
-                                                   {"discount", "0.95"},
-                                                   {"epsilon_schedule", "linear"},
-                                                   {"epsilon_decay_episodes", "5000"},
-                                                   {"epsilon_min", "0.1"}});
+  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  auto tuned = gymrpc::agents::TunedHyperparameters("q_learning", "Taxi-v3");
+  if (!tuned.ok()) {
+    std::cerr << tuned.status() << "\n";
+    return 1;
+  }
+  gymrpc::agents::Hyperparameters hyperparameters(*tuned);
   auto agent = gymrpc::agents::MakeAgent("q_learning", (*env)->observation_space(),
                                          (*env)->action_space(), hyperparameters, FLAGS_seed);
   if (!agent.ok()) {

@@ -25,6 +25,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
 #include "client_cpp/agents/make_agent.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/kwargs_flag.h"
 #include "client_cpp/train/loop.h"
@@ -43,6 +44,9 @@ constexpr char kUsage[] =
     "  --eval_every=N          evaluate every N steps (with --steps) or episodes (0: at the end)\n"
     "  --eval_episodes=N       episodes per evaluation (10)\n"
     "  --stop_at_eval_return=X stop once an evaluation's mean return reaches X\n"
+    "  --tuned=true            start from the README's tuned hyperparameters for this agent and\n"
+    "                          environment (client_cpp/agents/tuned_hyperparameters.h); given\n"
+    "                          hyperparameter flags override them\n"
     "  --out=DIR               where the CSV logs and policies go (created)\n"
     "  --load=FILE             evaluate this saved policy instead of training\n"
     "  --progress=auto|on|off  the live progress line (auto: when stderr is a terminal)\n";
@@ -50,9 +54,9 @@ constexpr char kUsage[] =
 // The tool's own flags; the rest are the agent's.
 const std::set<std::string>& ToolFlags() {
   static const auto* flags = new std::set<std::string>{
-      "server", "env",   "env_kwargs", "max_episode_steps",  "agent",
-      "seed",   "steps", "episodes",   "eval_every",         "eval_episodes",
-      "out",    "load",  "progress",   "stop_at_eval_return"};
+      "server", "env",   "env_kwargs", "max_episode_steps",   "agent",
+      "seed",   "steps", "episodes",   "eval_every",          "eval_episodes",
+      "out",    "load",  "progress",   "stop_at_eval_return", "tuned"};
   return *flags;
 }
 
@@ -130,7 +134,14 @@ absl::Status Run(int argc, char** argv) {
   ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> eval_env,
                    client::RemoteEnv::Make(channel, env_id, kwargs, make_options));
 
-  agents::Hyperparameters hyperparameters(flags.agent);
+  std::map<std::string, std::string> hyperparameter_values = flags.agent;
+  if (const std::string tuned = Get(flags, "tuned", "false"); tuned == "true") {
+    ASSIGN_OR_RETURN(auto values, agents::TunedHyperparameters(agent_name, env_id));
+    hyperparameter_values.insert(values.begin(), values.end());  // Keeps the given ones.
+  } else if (tuned != "false") {
+    return absl::InvalidArgumentError(absl::StrCat("--tuned=", tuned, ": expected true or false"));
+  }
+  agents::Hyperparameters hyperparameters(hyperparameter_values);
   ASSIGN_OR_RETURN(std::unique_ptr<agents::Agent> agent,
                    agents::MakeAgent(agent_name, env->observation_space(), env->action_space(),
                                      hyperparameters, static_cast<uint64_t>(seed)));

@@ -6,17 +6,26 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <memory>
 #include <numeric>
 
 #include "client_cpp/agents/make_agent.h"
 #include "client_cpp/agents/planning.h"
+#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/train/loop.h"
 #include "tests/integration/shared_server_test.h"
 
 namespace gymrpc::agents {
 namespace {
+
+// The settings of client_cpp/agents/tuned_hyperparameters.h, which the README quotes.
+Hyperparameters Tuned(const std::string& agent, const std::string& env_id) {
+  absl::StatusOr<std::map<std::string, std::string>> tuned = TunedHyperparameters(agent, env_id);
+  EXPECT_TRUE(tuned.ok()) << tuned.status();
+  return Hyperparameters(tuned.ok() ? *tuned : std::map<std::string, std::string>());
+}
 
 class LearningTest : public testing::SharedServerTest {
  protected:
@@ -134,13 +143,7 @@ TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
   constexpr int kEpisodes = 2000;
   int optimal_seeds = 0;
   for (uint64_t seed = 0; seed < 5; ++seed) {
-    // The seed article's settings, but epsilon never below 0.1: at 0, a rarely visited
-    // state's underestimated best action is never tried again.
-    Hyperparameters hyperparameters({{"learning_rate", "0.5"},
-                                     {"discount", "0.95"},
-                                     {"epsilon_schedule", "linear"},
-                                     {"epsilon_decay_episodes", "5000"},
-                                     {"epsilon_min", "0.1"}});
+    Hyperparameters hyperparameters = Tuned("q_learning", "Taxi-v3");
     absl::StatusOr<std::unique_ptr<Agent>> agent = MakeAgent(
         "q_learning", env->observation_space(), env->action_space(), hyperparameters, seed);
     ASSERT_TRUE(agent.ok()) << agent.status();
@@ -162,8 +165,7 @@ TEST_F(LearningTest, SarsaOnTaxiReachesAGreedyMeanOf7Point5) {
   std::unique_ptr<client::RemoteEnv> env = MakeOrDie("Taxi-v3");
   std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Taxi-v3");
   ASSERT_TRUE(env && eval_env);
-  // SARSA's on-policy targets are noisier: a smaller step (0.5 never reaches 7.5).
-  Hyperparameters hyperparameters({{"learning_rate", "0.2"}, {"discount", "0.99"}});
+  Hyperparameters hyperparameters = Tuned("sarsa", "Taxi-v3");
   absl::StatusOr<std::unique_ptr<Agent>> agent =
       MakeAgent("sarsa", env->observation_space(), env->action_space(), hyperparameters, 0);
   ASSERT_TRUE(agent.ok()) << agent.status();
@@ -180,16 +182,7 @@ TEST_F(LearningTest, DqnOverTheWireBalancesCartPoleInFourOfFiveSeeds) {
   ASSERT_TRUE(env && eval_env);
   int successes = 0;
   for (uint64_t seed = 0; seed < 5; ++seed) {
-    // Stable-Baselines3 zoo's CartPole-v1 settings, with a 64-64 network.
-    Hyperparameters hyperparameters({{"hidden", "64,64"},
-                                     {"learning_rate", "2.3e-3"},
-                                     {"batch_size", "64"},
-                                     {"learning_starts", "1000"},
-                                     {"target_update_interval", "10"},
-                                     {"train_frequency", "256"},
-                                     {"gradient_steps", "128"},
-                                     {"epsilon_decay_steps", "8000"},
-                                     {"epsilon_min", "0.04"}});
+    Hyperparameters hyperparameters = Tuned("dqn", "CartPole-v1");
     absl::StatusOr<std::unique_ptr<Agent>> agent =
         MakeAgent("dqn", env->observation_space(), env->action_space(), hyperparameters, seed);
     ASSERT_TRUE(agent.ok()) << agent.status();
@@ -219,11 +212,7 @@ TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUpInFourOfFiveSeeds) {
   ASSERT_TRUE(env && eval_env);
   int successes = 0;
   for (uint64_t seed = 0; seed < 5; ++seed) {
-    Hyperparameters hyperparameters({{"hidden", "64,64"},
-                                     {"discount", "0.98"},
-                                     {"learning_starts", "1000"},
-                                     {"batch_size", "128"},
-                                     {"noise_sigma", "0.1"}});
+    Hyperparameters hyperparameters = Tuned("ddpg", "Pendulum-v1");
     absl::StatusOr<std::unique_ptr<Agent>> agent =
         MakeAgent("ddpg", env->observation_space(), env->action_space(), hyperparameters, seed);
     ASSERT_TRUE(agent.ok()) << agent.status();
@@ -252,11 +241,7 @@ TEST_F(LearningTest, ResidualDdpgBeatsThePidOnThePendulumCart) {
   std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("PendulumCart-v0", residual);
   std::unique_ptr<client::RemoteEnv> pid_env = MakeOrDie("PendulumCart-v0", {{"mode", "pid"}});
   ASSERT_TRUE(env && eval_env && pid_env);
-  Hyperparameters hyperparameters({{"hidden", "64,64"},
-                                   {"discount", "0.98"},
-                                   {"learning_starts", "1000"},
-                                   {"batch_size", "128"},
-                                   {"noise_sigma", "0.1"}});
+  Hyperparameters hyperparameters = Tuned("ddpg", "PendulumCart-v0");
   absl::StatusOr<std::unique_ptr<Agent>> agent =
       MakeAgent("ddpg", env->observation_space(), env->action_space(), hyperparameters, 0);
   ASSERT_TRUE(agent.ok()) << agent.status();
@@ -342,21 +327,12 @@ void LearningTest::ExpectElevatorAgentWithinTheMargin(const std::string& agent_n
 
 TEST_F(LearningTest, ResidualDqnOnTheElevatorTracksWithinTwentyPercentOfThePid) {
   ExpectElevatorAgentWithinTheMargin("dqn", "ElevatorDiscrete-v0", {{"torque_step", 1.0}},
-                                     Hyperparameters({{"observation_scaling", "bounds"},
-                                                      {"hidden", "64,64"},
-                                                      {"discount", "0.98"},
-                                                      {"epsilon_decay_steps", "10000"},
-                                                      {"epsilon_min", "0.02"}}),
+                                     Tuned("dqn", "ElevatorDiscrete-v0"),
                                      /*check_acceleration=*/false);
 }
 
 TEST_F(LearningTest, ResidualDdpgOnTheElevatorTracksWithinTwentyPercentOfThePid) {
-  ExpectElevatorAgentWithinTheMargin("ddpg", "Elevator-v0", {},
-                                     Hyperparameters({{"observation_scaling", "bounds"},
-                                                      {"hidden", "64,64"},
-                                                      {"discount", "0.98"},
-                                                      {"batch_size", "128"},
-                                                      {"noise_sigma", "0.1"}}),
+  ExpectElevatorAgentWithinTheMargin("ddpg", "Elevator-v0", {}, Tuned("ddpg", "Elevator-v0"),
                                      /*check_acceleration=*/true);
 }
 

@@ -193,6 +193,22 @@ class ExamplesTest(unittest.TestCase):
         self.assertIn("unknown hyperparameter --learnig_rate", result.stderr)
         self.assertIn("learning_rate", result.stderr)
 
+    def test_gymrpc_train_starts_from_the_tuned_hyperparameters(self):
+        tuned = self.run_agent(
+            self.train, f"--server={self.server.target}", "--env=Taxi-v3",
+            "--agent=q_learning", "--episodes=1", "--tuned=true",
+            "--discount=0.9")
+        self.assertEqual(tuned.returncode, 0, tuned.stderr)
+        # The table's learning rate, and the given discount over the table's.
+        self.assertIn("learning_rate=0.5 ", tuned.stderr)
+        self.assertIn("discount=0.9 ", tuned.stderr)
+        untuned = self.run_agent(
+            self.train, f"--server={self.server.target}", "--env=Taxi-v3",
+            "--agent=dqn", "--steps=1", "--tuned=true")
+        self.assertEqual(untuned.returncode, 1, untuned.stdout)
+        self.assertIn("no tuned hyperparameters for dqn on Taxi-v3",
+                      untuned.stderr)
+
     def test_q_learning_taxi_trains_and_reports_its_greedy_return(self):
         result = self.run_agent(self.q_learning_taxi,
                                 f"--target={self.server.target}",
