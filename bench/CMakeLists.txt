@@ -65,7 +65,8 @@ if(GYMRPC_SYSTEM_PYTHON)
                    --first_cycles=10)
   add_test(NAME bench.training_throughput_smoke
            COMMAND ${smoke} --expect=training_throughput/dqn_CartPole-v1
-                   $<TARGET_FILE:training_throughput_bench> --steps=300 --runs=1)
+                   --expect=training_throughput/dqn_CartPole-v1_x4
+                   $<TARGET_FILE:training_throughput_bench> --steps=300 --runs=1 --num_envs=4)
   set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke
                        bench.training_throughput_smoke PROPERTIES LABELS bench TIMEOUT 60)
 endif()

@@ -1,6 +1,7 @@
 #include "bench/training_figures.h"
 
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -14,7 +15,9 @@
 #include "client_cpp/agents/make_agent.h"
 #include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
+#include "client_cpp/remote_vector_env.h"
 #include "client_cpp/train/loop.h"
+#include "client_cpp/train/vector_loop.h"
 #include "common/status_macros.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
@@ -37,27 +40,29 @@ agents::Hyperparameters DqnSettings() {
   return agents::Hyperparameters(*tuned);
 }
 
-// One side of the figure: a training run per timed call, on a training and an evaluation
-// environment of that side, with a fresh agent made untimed before each.
+// One training run of a side, on a fresh agent.
+using Trainer = std::function<absl::StatusOr<train::TrainingResult>(agents::Agent& agent)>;
+
+// One side of the figure: a training run per timed call, with a fresh agent for the given
+// spaces made untimed before each.
 class TrainingRuns {
  public:
-  TrainingRuns(std::unique_ptr<client::Env> env, std::unique_ptr<client::Env> eval_env,
-               int64_t steps)
-      : env_(std::move(env)), eval_env_(std::move(eval_env)), steps_(steps) {}
+  TrainingRuns(Space observation_space, Space action_space, Trainer trainer)
+      : observation_space_(std::move(observation_space)),
+        action_space_(std::move(action_space)),
+        trainer_(std::move(trainer)) {}
 
   // Refers to this object, which must outlive it.
   Probe probe() {
     return Probe{
         .prepare = [this]() -> absl::Status {
           agents::Hyperparameters settings = DqnSettings();
-          ASSIGN_OR_RETURN(agent_, agents::MakeAgent("dqn", env_->observation_space(),
-                                                     env_->action_space(), settings, kSeed));
+          ASSIGN_OR_RETURN(
+              agent_, agents::MakeAgent("dqn", observation_space_, action_space_, settings, kSeed));
           return absl::OkStatus();
         },
         .run = [this]() -> absl::Status {
-          ASSIGN_OR_RETURN(train::TrainingResult result,
-                           train::Train(*env_, *eval_env_, *agent_,
-                                        {.max_steps = steps_, .seed = kSeed, .eval_episodes = 1}));
+          ASSIGN_OR_RETURN(train::TrainingResult result, trainer_(*agent_));
           const std::vector<int64_t>& lengths = result.final_evaluation.lengths;
           steps_taken_.push_back(result.steps +
                                  std::accumulate(lengths.begin(), lengths.end(), int64_t{0}));
@@ -69,15 +74,10 @@ class TrainingRuns {
   // The env-steps of each run, in order (there is no warm-up: every run is timed).
   const std::vector<int64_t>& steps_taken() const { return steps_taken_; }
 
-  absl::Status Close() {
-    RETURN_IF_ERROR(env_->Close());
-    return eval_env_->Close();
-  }
-
  private:
-  std::unique_ptr<client::Env> env_;
-  std::unique_ptr<client::Env> eval_env_;
-  int64_t steps_;
+  Space observation_space_;
+  Space action_space_;
+  Trainer trainer_;
   std::unique_ptr<agents::Agent> agent_;
   std::vector<int64_t> steps_taken_;
 };
@@ -101,30 +101,53 @@ Percentiles Rates(const std::vector<double>& run_us, const std::vector<int64_t>&
 
 absl::StatusOr<Figure> DqnTrainingThroughputFigure(const TrainingBench& bench,
                                                    const std::string& env_id) {
-  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> remote,
-                   client::RemoteEnv::Make(bench.server_target, env_id));
-  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> remote_eval,
-                   client::RemoteEnv::Make(bench.server_target, env_id));
+  const train::LoopOptions options = {.max_steps = bench.steps, .seed = kSeed, .eval_episodes = 1};
   envs::Registry registry;
   RETURN_IF_ERROR(envs::RegisterToyTextEnvs(registry));
   RETURN_IF_ERROR(envs::RegisterPhysicsEnvs(registry));
   ASSIGN_OR_RETURN(std::unique_ptr<client::Env> local, MakeInProcess(registry, env_id));
   ASSIGN_OR_RETURN(std::unique_ptr<client::Env> local_eval, MakeInProcess(registry, env_id));
-
-  TrainingRuns wire(std::move(remote), std::move(remote_eval), bench.steps);
-  TrainingRuns in_process(std::move(local), std::move(local_eval), bench.steps);
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> remote_eval,
+                   client::RemoteEnv::Make(bench.server_target, env_id));
+  std::unique_ptr<client::Env> remote;
+  std::unique_ptr<client::RemoteVectorEnv> remote_vector;
+  Trainer wire_trainer;
+  if (bench.num_envs > 0) {
+    ASSIGN_OR_RETURN(
+        remote_vector,
+        client::RemoteVectorEnv::Make(
+            grpc::CreateChannel(bench.server_target, grpc::InsecureChannelCredentials()), env_id,
+            bench.num_envs, {}, {.autoreset_mode = AutoresetMode::kSameStep}));
+    wire_trainer = [&](agents::Agent& agent) {
+      return train::TrainVector(*remote_vector, *remote_eval, agent, options);
+    };
+  } else {
+    ASSIGN_OR_RETURN(remote, client::RemoteEnv::Make(bench.server_target, env_id));
+    wire_trainer = [&](agents::Agent& agent) {
+      return train::Train(*remote, *remote_eval, agent, options);
+    };
+  }
+  TrainingRuns wire(local->observation_space(), local->action_space(), wire_trainer);
+  TrainingRuns in_process(
+      local->observation_space(), local->action_space(),
+      [&](agents::Agent& agent) { return train::Train(*local, *local_eval, agent, options); });
   ASSIGN_OR_RETURN(InterleavedSamples samples,
                    MeasureInterleaved(wire.probe(), in_process.probe(),
                                       {.warmup = 0, .samples = bench.runs, .block = 1}));
-  RETURN_IF_ERROR(wire.Close());
-  RETURN_IF_ERROR(in_process.Close());
-
+  const std::string how = bench.num_envs > 0
+                              ? absl::StrCat("over the wire on a vector environment of ",
+                                             bench.num_envs, " copies (TrainVector)")
+                              : std::string("over the wire, one environment (Train)");
   return Figure{
-      .name = absl::StrCat("training_throughput/dqn_", env_id),
+      .name = bench.num_envs > 0
+                  ? absl::StrCat("training_throughput/dqn_", env_id, "_x", bench.num_envs)
+                  : absl::StrCat("training_throughput/dqn_", env_id),
       .unit = "steps/s",
       .value = Rates(samples.subject_us, wire.steps_taken()),
       .baseline = absl::StrCat("the same DQN training, ", bench.steps,
-                               " steps and one evaluation episode, environment in-process"),
+                               " steps and one evaluation episode, environment in-process; "
+                               "subject: ",
+                               how),
       .baseline_value = Rates(samples.baseline_us, in_process.steps_taken()),
       .samples = bench.runs,
       .target_ratio_p50 = 0.8,

@@ -18,6 +18,9 @@ struct TrainingBench {
   int64_t steps = 10000;
   // Timed runs of each side, interleaved (wire, in-process, in-process, wire, ...).
   int runs = 3;
+  // > 0: the wire side trains on a vector environment of this many copies (TrainVector,
+  // SAME_STEP autoreset), one VectorStep carrying a step of each.
+  int num_envs = 0;
 };
 
 // DQN with the settings of tests/integration/learning_test.cc's CartPole test, seed 0, trained
@@ -25,7 +28,8 @@ struct TrainingBench {
 // evaluation of one episode, each run with a fresh agent made untimed. Over the wire through
 // RemoteEnv (unary calls) against in-process. In env-steps per second (the final evaluation's
 // steps included): p50 at the median run's time per step, p99 at the 99th-percentile (slow)
-// one. Target: ratio at least 0.8.
+// one. With bench.num_envs the wire side collects from that many copies at once. Target: ratio
+// at least 0.8.
 absl::StatusOr<Figure> DqnTrainingThroughputFigure(const TrainingBench& bench,
                                                    const std::string& env_id);
 

@@ -33,7 +33,7 @@ gymrpc_set_warnings(gymrpc_agents)
 
 # The training loop and gymrpc-train.
 add_library(gymrpc_train train/csv_writer.cc train/kwargs_flag.cc train/loop.cc
-                         train/progress_line.cc)
+                         train/progress_line.cc train/training_run.cc train/vector_loop.cc)
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client absl::str_format)
 gymrpc_set_warnings(gymrpc_train)
 

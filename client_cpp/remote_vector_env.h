@@ -20,6 +20,7 @@
 
 #include "absl/status/statusor.h"
 #include "client_cpp/session_stream.h"
+#include "client_cpp/vector_env.h"
 #include "common/gym_types.h"
 #include "common/space.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
@@ -36,30 +37,33 @@ struct VectorMakeOptions {
   bool streaming = false;
 };
 
-class RemoteVectorEnv {
+class RemoteVectorEnv final : public VectorEnv {
  public:
   static absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> Make(
       std::shared_ptr<grpc::Channel> channel, std::string_view env_id, int num_envs,
       const Struct& kwargs = {}, VectorMakeOptions options = {});
 
   // Closes the remote vector environment if Close was not called (errors ignored).
-  ~RemoteVectorEnv();
+  ~RemoteVectorEnv() override;
   RemoteVectorEnv(const RemoteVectorEnv&) = delete;
   RemoteVectorEnv& operator=(const RemoteVectorEnv&) = delete;
 
-  int num_envs() const { return num_envs_; }
-  const Space& single_observation_space() const { return single_observation_space_; }
-  const Space& single_action_space() const { return single_action_space_; }
+  int num_envs() const override { return num_envs_; }
+  AutoresetMode autoreset_mode() const override { return options_.autoreset_mode; }
+  const Space& single_observation_space() const override { return single_observation_space_; }
+  const Space& single_action_space() const override { return single_action_space_; }
   // The batched spaces, (num_envs, *single shape).
   const Space& observation_space() const { return observation_space_; }
   const Space& action_space() const { return action_space_; }
 
   // Copy i is reset with seed + i; with `mask` (num_envs flags), only the marked copies.
-  absl::StatusOr<VectorResetResult> Reset(std::optional<uint64_t> seed = std::nullopt,
-                                          const Struct& options = {},
-                                          const std::vector<bool>& mask = {});
+  absl::StatusOr<VectorResetResult> Reset(std::optional<uint64_t> seed, const Struct& options,
+                                          const std::vector<bool>& mask) override;
+  absl::StatusOr<VectorResetResult> Reset(std::optional<uint64_t> seed = std::nullopt) {
+    return Reset(seed, {}, {});
+  }
   // One action per copy, stacked: shape (num_envs, *single action shape).
-  absl::StatusOr<VectorStepResult> Step(const Tensor& actions);
+  absl::StatusOr<VectorStepResult> Step(const Tensor& actions) override;
   absl::Status Close();
 
   const v1::EnvSpec& spec() const { return spec_; }

@@ -31,6 +31,43 @@ bool IsIntegerDType(DType dtype) {
 
 bool IsFloatDType(DType dtype) { return dtype == DType::kFloat32 || dtype == DType::kFloat64; }
 
+Tensor TensorRow(const Tensor& stacked, int64_t i) {
+  const std::vector<int64_t> shape(stacked.shape().begin() + 1, stacked.shape().end());
+  const int64_t k = NumElements(shape);
+  return std::visit(
+      [&](const auto& values) {
+        using Values = std::decay_t<decltype(values)>;
+        return Tensor(stacked.dtype(), shape,
+                      Values(values.begin() + i * k, values.begin() + (i + 1) * k));
+      },
+      stacked.storage());
+}
+
+absl::StatusOr<Tensor> StackTensors(const std::vector<Tensor>& rows) {
+  if (rows.empty()) return absl::InvalidArgumentError("nothing to stack");
+  const Tensor& first = rows.front();
+  std::vector<int64_t> shape = {static_cast<int64_t>(rows.size())};
+  shape.insert(shape.end(), first.shape().begin(), first.shape().end());
+  for (const Tensor& row : rows) {
+    if (row.dtype() != first.dtype() || row.shape() != first.shape()) {
+      return absl::InvalidArgumentError(absl::StrCat("cannot stack ", row.DebugString(),
+                                                     " with ", first.DebugString()));
+    }
+  }
+  return std::visit(
+      [&](const auto& first_values) {
+        using Values = std::decay_t<decltype(first_values)>;
+        Values values;
+        values.reserve(rows.size() * first_values.size());
+        for (const Tensor& row : rows) {
+          const Values& v = std::get<Values>(row.storage());
+          values.insert(values.end(), v.begin(), v.end());
+        }
+        return Tensor(first.dtype(), shape, std::move(values));
+      },
+      first.storage());
+}
+
 int64_t NumElements(const std::vector<int64_t>& shape) {
   int64_t n = 1;
   for (int64_t d : shape) n *= d;

@@ -8,6 +8,8 @@
 #include <variant>
 #include <vector>
 
+#include "absl/status/statusor.h"
+
 namespace gymrpc {
 
 enum class DType { kFloat32, kFloat64, kInt32, kInt64, kUint8, kBool };
@@ -65,6 +67,11 @@ class Tensor {
   std::vector<int64_t> shape_;
   Storage values_;
 };
+
+// Row i of `stacked` (shape (N, *rest)): the tensor of shape `rest` at index i; i < N.
+Tensor TensorRow(const Tensor& stacked, int64_t i);
+// `rows` (one dtype and shape, at least one) stacked along a new first dimension.
+absl::StatusOr<Tensor> StackTensors(const std::vector<Tensor>& rows);
 
 // The number of elements of `shape` ({} -> 1).
 int64_t NumElements(const std::vector<int64_t>& shape);

@@ -43,18 +43,6 @@ Tensor::Storage ZeroStorage(DType dtype, int64_t size) {
   return std::vector<uint8_t>(n);
 }
 
-// Row i of `t`, a stack of elements of `shape`.
-Tensor Row(const Tensor& t, int64_t i, const std::vector<int64_t>& shape) {
-  const int64_t k = NumElements(shape);
-  return std::visit(
-      [&](const auto& values) {
-        using Values = std::decay_t<decltype(values)>;
-        return Tensor(t.dtype(), shape,
-                      Values(values.begin() + i * k, values.begin() + (i + 1) * k));
-      },
-      t.storage());
-}
-
 }  // namespace
 
 // What a worker reports for its copy; gathered into the result afterwards, since the elements of
@@ -214,7 +202,7 @@ absl::StatusOr<std::vector<Tensor>> VectorEnv::SplitActions(const Tensor& action
   std::vector<Tensor> rows;
   rows.reserve(envs_.size());
   for (int64_t i = 0; i < num_envs(); ++i) {
-    rows.push_back(Row(actions, i, single.shape()));
+    rows.push_back(TensorRow(actions, i));
     RETURN_IF_ERROR(single.Validate(rows.back(), absl::StrCat("actions[", i, "]")));
   }
   return rows;

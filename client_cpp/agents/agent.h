@@ -38,6 +38,11 @@ class Agent {
   // episodes).
   virtual void EndEpisode() {}
 
+  // Whether Observe needs nothing but its Experience, so that the steps of several episodes
+  // may be shown interleaved (the vector training loop). An on-policy agent that learns from
+  // the action it chose next (SARSA) says no.
+  virtual bool LearnsFromInterleavedSteps() const { return true; }
+
   // Named figures for logs and the progress line ("epsilon", "learning_rate", "loss", ...).
   virtual std::map<std::string, double> Metrics() const { return {}; }
 

@@ -47,6 +47,8 @@ class SarsaAgent final : public TabularAgent {
 
   Tensor Act(const Tensor& observation, bool explore) override;
   void Observe(const Experience& experience) override;
+  // Its update needs the next action, chosen by the Act after the step.
+  bool LearnsFromInterleavedSteps() const override { return false; }
   void EndEpisode() override;
 
  private:

@@ -27,8 +27,10 @@
 #include "client_cpp/agents/make_agent.h"
 #include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
+#include "client_cpp/remote_vector_env.h"
 #include "client_cpp/train/kwargs_flag.h"
 #include "client_cpp/train/loop.h"
+#include "client_cpp/train/vector_loop.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::train {
@@ -44,6 +46,8 @@ constexpr char kUsage[] =
     "  --eval_every=N          evaluate every N steps (with --steps) or episodes (0: at the end)\n"
     "  --eval_episodes=N       episodes per evaluation (10)\n"
     "  --stop_at_eval_return=X stop once an evaluation's mean return reaches X\n"
+    "  --num_envs=N            collect from N copies at once (a vector environment with\n"
+    "                          same-step autoreset; not for sarsa)\n"
     "  --tuned=true            start from the README's tuned hyperparameters for this agent and\n"
     "                          environment (client_cpp/agents/tuned_hyperparameters.h); given\n"
     "                          hyperparameter flags override them\n"
@@ -54,9 +58,10 @@ constexpr char kUsage[] =
 // The tool's own flags; the rest are the agent's.
 const std::set<std::string>& ToolFlags() {
   static const auto* flags = new std::set<std::string>{
-      "server", "env",   "env_kwargs", "max_episode_steps",   "agent",
-      "seed",   "steps", "episodes",   "eval_every",          "eval_episodes",
-      "out",    "load",  "progress",   "stop_at_eval_return", "tuned"};
+      "server",  "env",   "env_kwargs", "max_episode_steps",   "agent",
+      "seed",    "steps", "episodes",   "eval_every",          "eval_episodes",
+      "out",     "load",  "progress",   "stop_at_eval_return", "tuned",
+      "num_envs"};
   return *flags;
 }
 
@@ -185,7 +190,19 @@ absl::Status Run(int argc, char** argv) {
     options.stop_at_eval_return = threshold;
   }
   options.show_progress = progress == "on" || (progress == "auto" && isatty(STDERR_FILENO));
-  ASSIGN_OR_RETURN(TrainingResult result, Train(*env, *eval_env, *agent, options));
+  ASSIGN_OR_RETURN(int64_t num_envs, GetInt(flags, "num_envs", 0));
+  TrainingResult result;
+  if (num_envs > 0) {
+    // The single environment made above gave the spaces; training collects from the copies.
+    ASSIGN_OR_RETURN(
+        std::unique_ptr<client::RemoteVectorEnv> envs,
+        client::RemoteVectorEnv::Make(channel, env_id, static_cast<int>(num_envs), kwargs,
+                                      {.max_episode_steps = make_options.max_episode_steps,
+                                       .autoreset_mode = AutoresetMode::kSameStep}));
+    ASSIGN_OR_RETURN(result, TrainVector(*envs, *eval_env, *agent, options));
+  } else {
+    ASSIGN_OR_RETURN(result, Train(*env, *eval_env, *agent, options));
+  }
   std::cerr << "gymrpc-train: " << result.episodes << " episodes, " << result.steps << " steps";
   if (result.best_eval_step >= 0) {
     std::cerr << "; best evaluation " << result.best_eval_mean_return << " at step "

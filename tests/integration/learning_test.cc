@@ -14,7 +14,9 @@
 #include "client_cpp/agents/planning.h"
 #include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
+#include "client_cpp/remote_vector_env.h"
 #include "client_cpp/train/loop.h"
+#include "client_cpp/train/vector_loop.h"
 #include "tests/integration/shared_server_test.h"
 
 namespace gymrpc::agents {
@@ -204,6 +206,31 @@ TEST_F(LearningTest, DqnOverTheWireBalancesCartPoleInFourOfFiveSeeds) {
     if (judged->mean_return >= 475) ++successes;
   }
   EXPECT_GE(successes, 4);
+}
+
+TEST_F(LearningTest, DqnCollectingFromEightCopiesBalancesCartPole) {
+  absl::StatusOr<std::unique_ptr<client::RemoteVectorEnv>> envs = client::RemoteVectorEnv::Make(
+      *channel_, "CartPole-v1", 8, {}, {.autoreset_mode = AutoresetMode::kSameStep});
+  ASSERT_TRUE(envs.ok()) << envs.status();
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("CartPole-v1");
+  ASSERT_NE(eval_env, nullptr);
+  Hyperparameters hyperparameters = Tuned("dqn", "CartPole-v1");
+  absl::StatusOr<std::unique_ptr<Agent>> agent =
+      MakeAgent("dqn", eval_env->observation_space(), eval_env->action_space(), hyperparameters, 0);
+  ASSERT_TRUE(agent.ok()) << agent.status();
+  absl::StatusOr<train::TrainingResult> result = train::TrainVector(**envs, *eval_env, **agent,
+                                                                    {.max_steps = 100000,
+                                                                     .seed = 0,
+                                                                     .eval_every_steps = 2500,
+                                                                     .eval_episodes = 10,
+                                                                     .stop_at_eval_return = 500.0});
+  ASSERT_TRUE(result.ok()) << result.status();
+  absl::StatusOr<train::Evaluation> judged =
+      train::Evaluate(*eval_env, **agent, 100, kTrackingSeed);
+  ASSERT_TRUE(judged.ok()) << judged.status();
+  std::cout << "dqn on 8 copies: best evaluation " << result->best_eval_mean_return << " at step "
+            << result->best_eval_step << "; 100 fresh episodes " << judged->mean_return << "\n";
+  EXPECT_GE(judged->mean_return, 475);
 }
 
 TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUpInFourOfFiveSeeds) {

@@ -12,9 +12,11 @@
 
 #include "client_cpp/agents/agent.h"
 #include "client_cpp/env.h"
+#include "client_cpp/vector_env.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
+#include "envs/vector_env.h"
 
 namespace gymrpc::testing {
 
@@ -70,6 +72,28 @@ class InProcessEnv final : public client::Env {
 
  private:
   std::unique_ptr<envs::Env> env_;
+};
+
+// A registered environment's vector form run in-process, seen through the client's interface.
+class InProcessVectorEnv final : public client::VectorEnv {
+ public:
+  explicit InProcessVectorEnv(std::unique_ptr<envs::VectorEnv> env) : env_(std::move(env)) {}
+  int num_envs() const override { return env_->num_envs(); }
+  AutoresetMode autoreset_mode() const override { return env_->autoreset_mode(); }
+  const Space& single_observation_space() const override {
+    return env_->single_observation_space();
+  }
+  const Space& single_action_space() const override { return env_->single_action_space(); }
+  absl::StatusOr<VectorResetResult> Reset(std::optional<uint64_t> seed, const Struct& options,
+                                          const std::vector<bool>& mask) override {
+    return env_->Reset(seed, options, mask.empty() ? nullptr : &mask);
+  }
+  absl::StatusOr<VectorStepResult> Step(const Tensor& actions) override {
+    return env_->Step(actions);
+  }
+
+ private:
+  std::unique_ptr<envs::VectorEnv> env_;
 };
 
 // Makes `id` with its default kwargs, from every registered environment; aborts the test

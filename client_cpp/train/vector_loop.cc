@@ -1,0 +1,73 @@
+#include "client_cpp/train/vector_loop.h"
+
+#include <memory>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "client_cpp/train/training_run.h"
+#include "common/status_macros.h"
+#include "common/tensor_value.h"
+
+namespace gymrpc::train {
+namespace {
+
+// The observation that ended copy i's episode, which SAME_STEP mode keeps in its info.
+absl::StatusOr<Tensor> FinalObservation(const Struct& info, const Tensor& like, int copy) {
+  auto it = info.find("final_obs");
+  if (it == info.end()) {
+    return absl::DataLossError(
+        absl::StrCat("copy ", copy, " ended its episode without info[\"final_obs\"]"));
+  }
+  return TensorFromValue(it->second, like.dtype(), like.shape());
+}
+
+}  // namespace
+
+absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env& eval_env,
+                                           agents::Agent& agent, const LoopOptions& options) {
+  if (envs.autoreset_mode() != AutoresetMode::kSameStep) {
+    return absl::InvalidArgumentError(
+        "the vector training loop needs copies that autoreset in SAME_STEP mode (the final "
+        "observation of an episode comes in its info)");
+  }
+  if (!agent.LearnsFromInterleavedSteps()) {
+    return absl::InvalidArgumentError(
+        "this agent learns from the action it chooses next (on-policy), so the steps of "
+        "several copies cannot be interleaved; train it with Train on one environment");
+  }
+  ASSIGN_OR_RETURN(std::unique_ptr<TrainingRun> run, TrainingRun::Start(eval_env, agent, options));
+  const int n = envs.num_envs();
+  ASSIGN_OR_RETURN(VectorResetResult reset, envs.Reset(options.seed, {}, {}));
+  std::vector<Tensor> observations;
+  for (int i = 0; i < n; ++i) observations.push_back(TensorRow(reset.observations, i));
+  std::vector<double> returns(n, 0.0);
+  std::vector<int64_t> lengths(n, 0);
+  std::vector<Tensor> actions(n);
+  while (run->BudgetLeft()) {
+    for (int i = 0; i < n; ++i) actions[i] = agent.Act(observations[i], /*explore=*/true);
+    ASSIGN_OR_RETURN(Tensor batch, StackTensors(actions));
+    ASSIGN_OR_RETURN(VectorStepResult step, envs.Step(batch));
+    for (int i = 0; i < n && run->BudgetLeft(); ++i) {
+      Tensor next = TensorRow(step.observations, i);
+      const bool ended = step.terminated[i] || step.truncated[i];
+      Tensor transition_next = next;
+      if (ended) {
+        ASSIGN_OR_RETURN(transition_next, FinalObservation(step.infos[i], next, i));
+      }
+      returns[i] += step.rewards[i];
+      ++lengths[i];
+      agent.Observe({std::move(observations[i]), std::move(actions[i]), step.rewards[i],
+                     std::move(transition_next), step.terminated[i], step.truncated[i]});
+      observations[i] = std::move(next);
+      RETURN_IF_ERROR(run->CountStep());
+      if (ended) {
+        RETURN_IF_ERROR(run->EndEpisode(returns[i], lengths[i], step.terminated[i]));
+        returns[i] = 0.0;
+        lengths[i] = 0;
+      }
+    }
+  }
+  return run->Finish();
+}
+
+}  // namespace gymrpc::train
