@@ -50,8 +50,8 @@ absl::StatusOr<Tensor> StackTensors(const std::vector<Tensor>& rows) {
   shape.insert(shape.end(), first.shape().begin(), first.shape().end());
   for (const Tensor& row : rows) {
     if (row.dtype() != first.dtype() || row.shape() != first.shape()) {
-      return absl::InvalidArgumentError(absl::StrCat("cannot stack ", row.DebugString(),
-                                                     " with ", first.DebugString()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("cannot stack ", row.DebugString(), " with ", first.DebugString()));
     }
   }
   return std::visit(
