@@ -32,7 +32,7 @@ gymrpc_set_warnings(gymrpc_bench_server)
 
 add_executable(wire_latency_bench wire_latency_bench.cc remote_step_probe.cc wire_figures.cc)
 target_link_libraries(wire_latency_bench PRIVATE gymrpc_bench_support gymrpc_bench_server
-                                                 gymrpc_client gflags)
+                                                 gymrpc_client gymrpc_physics gflags)
 gymrpc_set_warnings(wire_latency_bench)
 
 add_executable(server_memory_bench server_memory_bench.cc memory_figures.cc)
@@ -57,7 +57,10 @@ if(GYMRPC_SYSTEM_PYTHON)
   add_test(NAME bench.wire_latency_smoke
            COMMAND ${smoke} --expect=unary_step/CartPole-v1 --expect=streaming_step/CartPole-v1
                    --expect=streaming_vs_unary_step/CartPole-v1
-                   $<TARGET_FILE:wire_latency_bench> --samples=200 --warmup=20 --block=50)
+                   --expect=vector_step/CartPole-v1_x1 --expect=vector_step/CartPole-v1_x4
+                   $<TARGET_FILE:wire_latency_bench> --samples=200 --warmup=20 --block=50
+                   --vector_envs=CartPole-v1 --vector_sizes=1,4 --vector_samples=100
+                   --vector_warmup=10 --vector_block=25)
   add_test(NAME bench.server_memory_smoke
            COMMAND ${smoke} --expect=server_memory/Taxi-v3 --expect=server_memory/Elevator-v0
                    --expect=server_memory/make_close_leak/CartPole-v1

@@ -1,7 +1,7 @@
 // The figures of wire_latency_bench, one function each: what a call costs over the wire, next
 // to a baseline measured in the same run (a raw TCP round trip of the same sizes, or another way
-// of making the call). A new figure (vector step with N copies, ...) is one more function of
-// this shape, added to the list in wire_latency_bench.cc.
+// of making the call). A new figure is one more function of this shape, added to the list in
+// wire_latency_bench.cc.
 #ifndef GYMRPC_BENCH_WIRE_FIGURES_H_
 #define GYMRPC_BENCH_WIRE_FIGURES_H_
 
@@ -37,6 +37,15 @@ absl::StatusOr<Figure> StreamingStepFigure(const WireBench& bench, const std::st
 // Streaming Step against unary Step, each on its own `env_id`: what the stream saves. No target.
 absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,
                                                   const std::string& env_id);
+
+// One unary RemoteVectorEnv::Step of `num_envs` copies of `env_id` (seeded random actions,
+// autoreset next-step, so no client resets), named "vector_step/<env_id>_x<num_envs>", against
+// the budget: 2x a raw round trip of the VectorStepRequest's and VectorStepResponse's
+// sizes plus 1.4x the in-process time of the N steps on one thread over the cores the server
+// uses for them (min(N, hardware threads), its default --vector_threads). Both parts are timed
+// in the same baseline call, each percentile combined as the budget says. Target: ratio 1.
+absl::StatusOr<Figure> VectorStepFigure(const WireBench& bench, const std::string& env_id,
+                                        int num_envs, const InterleaveOptions& options);
 
 }  // namespace gymrpc::bench
 

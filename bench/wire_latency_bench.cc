@@ -6,7 +6,10 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
 #include "bench/bench_server.h"
 #include "bench/print_figures.h"
 #include "bench/tcp_ping_pong.h"
@@ -17,9 +20,17 @@ DEFINE_int32(samples, 20000, "timed calls of each figure's subject, and as many 
 DEFINE_int32(warmup, 1000, "untimed calls of the subject and of the baseline before timing");
 DEFINE_int32(block, 500, "calls in a row of one side before switching to the other");
 DEFINE_string(env, "CartPole-v1", "the environment the step figures step");
+DEFINE_string(vector_envs, "CartPole-v1,Taxi-v3", "the environments of the vector_step figures");
+DEFINE_string(vector_sizes, "1,16,64,256", "the copies per vector_step figure");
+// Fewer than the single-step figures: a step of 256 copies takes a millisecond.
+DEFINE_int32(vector_samples, 2000, "timed vector steps of each vector_step figure");
+DEFINE_int32(vector_warmup, 100, "untimed vector steps (and baselines) before timing");
+DEFINE_int32(vector_block, 100, "vector steps in a row before switching to the baseline");
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("wire_latency_bench [--samples=N] [--warmup=N] [--block=N] [--env=ID]");
+  gflags::SetUsageMessage(
+      "wire_latency_bench [--samples=N] [--warmup=N] [--block=N] [--env=ID] "
+      "[--vector_envs=ID,...] [--vector_sizes=N,...] [--vector_samples=N]");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
 
   auto server = gymrpc::bench::StartBenchServer();
@@ -44,13 +55,29 @@ int main(int argc, char** argv) {
   };
 
   // The figures, in the order they are printed.
-  const int failed = gymrpc::bench::PrintFigures(
-      "wire_latency_bench",
-      {
-          [&] { return gymrpc::bench::UnaryStepFigure(bench, FLAGS_env); },
-          [&] { return gymrpc::bench::StreamingStepFigure(bench, FLAGS_env); },
-          [&] { return gymrpc::bench::StreamingVsUnaryStepFigure(bench, FLAGS_env); },
+  std::vector<gymrpc::bench::FigureFunction> figures = {
+      [&] { return gymrpc::bench::UnaryStepFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::StreamingStepFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::StreamingVsUnaryStepFigure(bench, FLAGS_env); },
+  };
+  const gymrpc::bench::InterleaveOptions vector_options{
+      .warmup = FLAGS_vector_warmup, .samples = FLAGS_vector_samples, .block = FLAGS_vector_block};
+  const std::vector<std::string> vector_envs =
+      absl::StrSplit(FLAGS_vector_envs, ',', absl::SkipEmpty());
+  for (const std::string& env_id : vector_envs) {
+    for (const absl::string_view size :
+         absl::StrSplit(FLAGS_vector_sizes, ',', absl::SkipEmpty())) {
+      int num_envs = 0;
+      if (!absl::SimpleAtoi(size, &num_envs) || num_envs < 1) {
+        std::cerr << "--vector_sizes: not a positive count: " << size << "\n";
+        return 1;
+      }
+      figures.push_back([&bench, &vector_options, env_id, num_envs] {
+        return gymrpc::bench::VectorStepFigure(bench, env_id, num_envs, vector_options);
       });
+    }
+  }
+  const int failed = gymrpc::bench::PrintFigures("wire_latency_bench", figures);
   if (failed) return failed;
   if (const absl::Status stopped = gymrpc::bench::StopBenchServer(**server); !stopped.ok()) {
     std::cerr << stopped << "\n";
