@@ -31,6 +31,12 @@ Hyperparameters Tuned(const std::string& agent, const std::string& env_id) {
 
 class LearningTest : public testing::SharedServerTest {
  protected:
+  // Trains `agent_name` with its tuned settings on `env_id` over the wire for seeds 0-4
+  // (`options` with each seed), judges each kept policy on 100 fresh episodes, and returns how
+  // many reach `threshold`; 0, with a failure, when a call fails.
+  static int SeedsReaching(const std::string& agent_name, const std::string& env_id,
+                           train::LoopOptions options, double threshold);
+
   // Trains `agent_name` on the elevator as a residual agent on top of its PID, with
   // corrections of up to 5 N m (action_limit: the PID already tracks within millimetres), for
   // 21,000 steps (30 episodes), and compares the kept policy with the PID alone.
@@ -178,34 +184,44 @@ TEST_F(LearningTest, SarsaOnTaxiReachesAGreedyMeanOf7Point5) {
   EXPECT_GE(result->final_evaluation.mean_return, 7.5);
 }
 
-TEST_F(LearningTest, DqnOverTheWireBalancesCartPoleInFourOfFiveSeeds) {
-  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("CartPole-v1");
-  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("CartPole-v1");
-  ASSERT_TRUE(env && eval_env);
+int LearningTest::SeedsReaching(const std::string& agent_name, const std::string& env_id,
+                                train::LoopOptions options, double threshold) {
+  std::unique_ptr<client::RemoteEnv> env = MakeOrDie(env_id);
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie(env_id);
+  if (!env || !eval_env) return 0;
   int successes = 0;
   for (uint64_t seed = 0; seed < 5; ++seed) {
-    Hyperparameters hyperparameters = Tuned("dqn", "CartPole-v1");
+    Hyperparameters hyperparameters = Tuned(agent_name, env_id);
     absl::StatusOr<std::unique_ptr<Agent>> agent =
-        MakeAgent("dqn", env->observation_space(), env->action_space(), hyperparameters, seed);
-    ASSERT_TRUE(agent.ok()) << agent.status();
-    // The budget is 100,000 steps; training stops once 10 evaluation episodes all
-    // last the full 500 steps, and the kept policy is then judged on 100 fresh ones.
-    absl::StatusOr<train::TrainingResult> result = train::Train(*env, *eval_env, **agent,
-                                                                {.max_steps = 100000,
-                                                                 .seed = seed,
-                                                                 .eval_every_steps = 2500,
-                                                                 .eval_episodes = 10,
-                                                                 .stop_at_eval_return = 500.0});
-    ASSERT_TRUE(result.ok()) << result.status();
+        MakeAgent(agent_name, env->observation_space(), env->action_space(), hyperparameters, seed);
+    EXPECT_TRUE(agent.ok()) << agent.status();
+    if (!agent.ok()) return 0;
+    options.seed = seed;
+    absl::StatusOr<train::TrainingResult> result = train::Train(*env, *eval_env, **agent, options);
+    EXPECT_TRUE(result.ok()) << result.status();
+    if (!result.ok()) return 0;
     absl::StatusOr<train::Evaluation> judged =
         train::Evaluate(*eval_env, **agent, 100, kTrackingSeed);
-    ASSERT_TRUE(judged.ok()) << judged.status();
-    std::cout << "dqn seed " << seed << ": best evaluation " << result->best_eval_mean_return
-              << " at step " << result->best_eval_step << "; 100 fresh episodes "
-              << judged->mean_return << "\n";
-    if (judged->mean_return >= 475) ++successes;
+    EXPECT_TRUE(judged.ok()) << judged.status();
+    if (!judged.ok()) return 0;
+    std::cout << agent_name << " seed " << seed << ": best evaluation "
+              << result->best_eval_mean_return << " at step " << result->best_eval_step
+              << "; 100 fresh episodes " << judged->mean_return << "\n";
+    if (judged->mean_return >= threshold) ++successes;
   }
-  EXPECT_GE(successes, 4);
+  return successes;
+}
+
+TEST_F(LearningTest, DqnOverTheWireBalancesCartPoleInFourOfFiveSeeds) {
+  // The budget is 100,000 steps; training stops once 10 evaluation episodes all last
+  // the full 500 steps.
+  EXPECT_GE(SeedsReaching("dqn", "CartPole-v1",
+                          {.max_steps = 100000,
+                           .eval_every_steps = 2500,
+                           .eval_episodes = 10,
+                           .stop_at_eval_return = 500.0},
+                          475),
+            4);
 }
 
 TEST_F(LearningTest, DqnCollectingFromEightCopiesBalancesCartPole) {
@@ -234,32 +250,14 @@ TEST_F(LearningTest, DqnCollectingFromEightCopiesBalancesCartPole) {
 }
 
 TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUpInFourOfFiveSeeds) {
-  std::unique_ptr<client::RemoteEnv> env = MakeOrDie("Pendulum-v1");
-  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Pendulum-v1");
-  ASSERT_TRUE(env && eval_env);
-  int successes = 0;
-  for (uint64_t seed = 0; seed < 5; ++seed) {
-    Hyperparameters hyperparameters = Tuned("ddpg", "Pendulum-v1");
-    absl::StatusOr<std::unique_ptr<Agent>> agent =
-        MakeAgent("ddpg", env->observation_space(), env->action_space(), hyperparameters, seed);
-    ASSERT_TRUE(agent.ok()) << agent.status();
-    // The budget is 20,000 steps; an evaluation at -150 or better ends training early.
-    absl::StatusOr<train::TrainingResult> result = train::Train(*env, *eval_env, **agent,
-                                                                {.max_steps = 20000,
-                                                                 .seed = seed,
-                                                                 .eval_every_steps = 2000,
-                                                                 .eval_episodes = 10,
-                                                                 .stop_at_eval_return = -150.0});
-    ASSERT_TRUE(result.ok()) << result.status();
-    absl::StatusOr<train::Evaluation> judged =
-        train::Evaluate(*eval_env, **agent, 100, kTrackingSeed);
-    ASSERT_TRUE(judged.ok()) << judged.status();
-    std::cout << "ddpg seed " << seed << ": best evaluation " << result->best_eval_mean_return
-              << " at step " << result->best_eval_step << "; 100 fresh episodes "
-              << judged->mean_return << "\n";
-    if (judged->mean_return >= -200) ++successes;
-  }
-  EXPECT_GE(successes, 4);
+  // The budget is 20,000 steps; an evaluation at -150 or better ends training early.
+  EXPECT_GE(SeedsReaching("ddpg", "Pendulum-v1",
+                          {.max_steps = 20000,
+                           .eval_every_steps = 2000,
+                           .eval_episodes = 10,
+                           .stop_at_eval_return = -150.0},
+                          -200),
+            4);
 }
 
 TEST_F(LearningTest, ResidualDdpgBeatsThePidOnThePendulumCart) {
