@@ -1,19 +1,11 @@
 #include "client_cpp/remote_env.h"
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
 
 namespace gymrpc::client {
-namespace {
-
-std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout) {
-  auto context = std::make_unique<grpc::ClientContext>();
-  context->set_deadline(std::chrono::system_clock::now() + timeout);
-  return context;
-}
-
-}  // namespace
 
 absl::StatusOr<std::unique_ptr<RemoteEnv>> RemoteEnv::Make(std::shared_ptr<grpc::Channel> channel,
                                                            std::string_view env_id,
@@ -140,12 +132,8 @@ absl::StatusOr<RenderFrame> RemoteEnv::Render() {
 absl::Status RemoteEnv::Close() {
   if (closed_) return absl::OkStatus();
   session_.End();  // The stream ends before the environment goes.
-  v1::CloseRequest request;
-  request.set_handle(handle_);
-  v1::CloseResponse response;
   closed_ = true;
-  return wire::FromGrpcStatus(
-      stub_->Close(ContextWithTimeout(options_.timeout).get(), request, &response));
+  return CloseHandle(*stub_, handle_, options_.timeout);
 }
 
 absl::StatusOr<TransitionModel> RemoteEnv::GetTransitionModel() {

@@ -1,17 +1,12 @@
 #include "client_cpp/remote_vector_env.h"
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
 
 namespace gymrpc::client {
 namespace {
-
-std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout) {
-  auto context = std::make_unique<grpc::ClientContext>();
-  context->set_deadline(std::chrono::system_clock::now() + timeout);
-  return context;
-}
 
 v1::AutoresetMode AutoresetModeToProto(AutoresetMode mode) {
   switch (mode) {
@@ -149,12 +144,8 @@ absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
 absl::Status RemoteVectorEnv::Close() {
   if (closed_) return absl::OkStatus();
   session_.End();
-  v1::CloseRequest request;
-  request.set_handle(handle_);
-  v1::CloseResponse response;
   closed_ = true;
-  return wire::FromGrpcStatus(
-      stub_->Close(ContextWithTimeout(options_.timeout).get(), request, &response));
+  return CloseHandle(*stub_, handle_, options_.timeout);
 }
 
 }  // namespace gymrpc::client

@@ -1,0 +1,26 @@
+// What RemoteEnv and RemoteVectorEnv share about unary calls: a deadline per call, and closing
+// a handle.
+#ifndef GYMRPC_CLIENT_CPP_UNARY_CALL_H_
+#define GYMRPC_CLIENT_CPP_UNARY_CALL_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "gymrpc/v1/env_service.grpc.pb.h"
+
+namespace gymrpc::client {
+
+// A context for one call, whose deadline is `timeout` from now.
+std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout);
+
+// The Close RPC for `handle`, with the server's status.
+absl::Status CloseHandle(v1::EnvService::Stub& stub, const std::string& handle,
+                         std::chrono::milliseconds timeout);
+
+}  // namespace gymrpc::client
+
+#endif  // GYMRPC_CLIENT_CPP_UNARY_CALL_H_
