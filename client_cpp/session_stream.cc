@@ -1,109 +1,110 @@
 #include "client_cpp/session_stream.h"
 
+#include <cstdint>
+
 #include "absl/strings/str_cat.h"
 #include "wire/convert.h"
 
 namespace gymrpc::client {
 
-SessionStream::SessionStream(v1::EnvService::Stub& stub) {
-  stub.async()->Session(&context_, this);
-  // Held until the destructor half-closes the stream, so OnDone cannot run while no operation
-  // is pending between two calls.
-  AddHold();
-  StartCall();
+namespace {
+
+void* TagOf(unsigned operation) { return reinterpret_cast<void*>(uintptr_t{operation}); }
+
+}  // namespace
+
+SessionStream::SessionStream(v1::EnvService::Stub& stub)
+    : context_(std::make_unique<grpc::ClientContext>()),
+      stream_(stub.PrepareAsyncSession(context_.get(), &queue_)) {
+  stream_->StartCall(TagOf(kStart));
+  in_flight_ = kStart;
 }
 
 SessionStream::~SessionStream() {
-  std::unique_lock lock(mu_);
-  if (!hold_released_) {
-    // Half-closes the stream: the server finishes it when it sees that. A server that does
-    // not within a second is cancelled.
-    lock.unlock();
-    StartWritesDone();
-    ReleaseHold();
-    lock.lock();
-    if (!changed_.wait_for(lock, std::chrono::seconds(1), [this] { return done_; })) {
-      context_.TryCancel();
+  const auto deadline = std::chrono::system_clock::now() + std::chrono::seconds(1);
+  if (!ended_.has_value()) {
+    // Half-closes the stream: the server finishes it when it sees that.
+    if (!Await(kStart, deadline)) {
+      Cancel();
+    } else if ((failed_ & kStart) == 0) {
+      stream_->WritesDone(TagOf(kWritesDone));
+      in_flight_ |= kWritesDone;
+      if (!Await(kWritesDone, deadline)) Cancel();
     }
   }
-  changed_.wait(lock, [this] { return done_; });
+  if (context_ != nullptr) Finish(deadline);
+  queue_.Shutdown();
+  void* tag = nullptr;
+  bool ok = false;
+  while (queue_.Next(&tag, &ok)) {
+  }
 }
 
-void SessionStream::ReleaseHold() {
-  {
-    std::lock_guard lock(mu_);
-    if (hold_released_) return;
-    hold_released_ = true;
+bool SessionStream::Await(unsigned operations, std::chrono::system_clock::time_point deadline) {
+  while ((in_flight_ & operations) != 0) {
+    void* tag = nullptr;
+    bool ok = false;
+    if (queue_.AsyncNext(&tag, &ok, deadline) != grpc::CompletionQueue::GOT_EVENT) return false;
+    const auto operation = static_cast<unsigned>(reinterpret_cast<uintptr_t>(tag));
+    in_flight_ &= ~operation;
+    if (!ok) failed_ |= operation;
   }
-  RemoveHold();
+  return true;
+}
+
+void SessionStream::Cancel() {
+  context_->TryCancel();
+  // A cancelled operation completes promptly, so this waits without a deadline.
+  while (in_flight_ != 0) {
+    void* tag = nullptr;
+    bool ok = false;
+    if (!queue_.Next(&tag, &ok)) break;
+    in_flight_ &= ~static_cast<unsigned>(reinterpret_cast<uintptr_t>(tag));
+  }
+}
+
+grpc::Status SessionStream::Finish(std::chrono::system_clock::time_point deadline) {
+  grpc::Status status;
+  stream_->Finish(&status, TagOf(kFinish));
+  in_flight_ |= kFinish;
+  if (!Await(kFinish, deadline)) Cancel();
+  stream_.reset();
+  context_.reset();
+  return status;
 }
 
 absl::Status SessionStream::Call(const v1::SessionRequest& request, v1::SessionResponse* response,
                                  std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mu_);
-  if (done_ || cancelled_) {
-    return final_status_.ok() ? absl::UnavailableError("the session stream ended") : final_status_;
+  if (ended_.has_value()) return *ended_;
+  const auto deadline = std::chrono::system_clock::now() + timeout;
+  bool answered = Await(kStart, deadline);
+  if (answered && (failed_ & kStart) == 0) {
+    stream_->Write(request, TagOf(kWrite));
+    stream_->Read(response, TagOf(kRead));
+    in_flight_ |= kWrite | kRead;
+    answered = Await(kWrite | kRead, deadline);
   }
-  write_done_ = false;
-  read_done_ = false;
-  lock.unlock();
-  StartWrite(&request);
-  StartRead(response);
-  lock.lock();
-  const bool answered =
-      changed_.wait_for(lock, timeout, [this] { return (write_done_ && read_done_) || done_; });
   if (!answered) {
-    // The answer may still arrive into `response`: cancel, and wait until the stream is over.
-    cancelled_ = true;
-    lock.unlock();
-    context_.TryCancel();
-    ReleaseHold();
-    lock.lock();
-    changed_.wait(lock, [this] { return read_done_ && write_done_; });
-    final_status_ = absl::DeadlineExceededError(
-        absl::StrCat("no answer from the session within ", timeout.count(),
-                     " ms; the session stream was cancelled"));
-    return final_status_;
+    // The answer may still arrive into `response`: cancel, and wait until nothing is pending.
+    Cancel();
+    Finish(deadline);
+    ended_ = absl::DeadlineExceededError(absl::StrCat("no answer from the session within ",
+                                                      timeout.count(),
+                                                      " ms; the session stream was cancelled"));
+    return *ended_;
   }
-  if (!read_ok_) {
-    // The server ended the stream; its status, which OnDone brings once the hold is gone, says
-    // why.
-    lock.unlock();
-    ReleaseHold();
-    lock.lock();
-    changed_.wait(lock, [this] { return done_; });
-    return final_status_.ok() ? absl::UnavailableError("the session stream ended") : final_status_;
+  if (failed_ != 0) {
+    // The server ended the stream (or the connection broke); the final status says why.
+    const grpc::Status status = Finish(deadline);
+    ended_ = status.ok() ? absl::UnavailableError("the session stream ended")
+                         : wire::FromGrpcStatus(status);
+    return *ended_;
   }
   if (response->has_error()) {
     return absl::Status(static_cast<absl::StatusCode>(response->error().code()),
                         response->error().message());
   }
   return absl::OkStatus();
-}
-
-bool SessionStream::broken() const {
-  std::lock_guard lock(mu_);
-  return done_ || cancelled_;
-}
-
-void SessionStream::OnWriteDone(bool) {
-  std::lock_guard lock(mu_);
-  write_done_ = true;
-  changed_.notify_all();
-}
-
-void SessionStream::OnReadDone(bool ok) {
-  std::lock_guard lock(mu_);
-  read_done_ = true;
-  read_ok_ = ok;
-  changed_.notify_all();
-}
-
-void SessionStream::OnDone(const grpc::Status& status) {
-  std::lock_guard lock(mu_);
-  done_ = true;
-  if (!cancelled_) final_status_ = wire::FromGrpcStatus(status);
-  changed_.notify_all();
 }
 
 absl::Status BoundSession::Call(v1::SessionRequest& request, v1::SessionResponse* response,

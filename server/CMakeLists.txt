@@ -2,11 +2,13 @@
 add_library(gymrpc_server_lib
   call_tracker.cc
   env_handlers.cc
-  env_service.cc
-  session_reactor.cc
+  env_server.cc
+  health_service.cc
+  session_call.cc
   session_store.cc
 )
-target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_physics gymrpc_wire gymrpc_proto glog::glog)
+target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_physics gymrpc_wire gymrpc_proto
+                                               grpc_service_protos glog::glog)
 gymrpc_set_warnings(gymrpc_server_lib)
 
 add_executable(gymrpc-server main.cc)

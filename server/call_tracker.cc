@@ -2,8 +2,6 @@
 
 #include <thread>
 
-#include "server/session_reactor.h"
-
 namespace gymrpc::server {
 
 grpc::Status CallTracker::Unavailable() {
@@ -25,28 +23,12 @@ bool CallTracker::Begin() {
 
 void CallTracker::End() { --calls_in_flight_; }
 
-void CallTracker::StartDraining() {
-  draining_ = true;
-  std::lock_guard lock(sessions_mu_);
-  for (SessionReactor* session : sessions_) session->EndIfIdle(Unavailable());
-}
-
 bool CallTracker::WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
   while (calls_in_flight_ > 0) {
     if (std::chrono::system_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   return true;
-}
-
-void CallTracker::AddSession(SessionReactor* session) {
-  std::lock_guard lock(sessions_mu_);
-  sessions_.insert(session);
-}
-
-void CallTracker::RemoveSession(SessionReactor* session) {
-  std::lock_guard lock(sessions_mu_);
-  sessions_.erase(session);
 }
 
 }  // namespace gymrpc::server

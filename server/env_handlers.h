@@ -1,5 +1,5 @@
 // EnvHandlers: what each RPC does, from request message to response message, with no gRPC
-// runtime in sight. The gRPC service (env_service.h) is a thin adapter over it, and the fuzzer
+// runtime in sight. The gRPC service (env_server.h) is a thin adapter over it, and the fuzzer
 // and tests can drive the same code directly.
 #ifndef GYMRPC_SERVER_ENV_HANDLERS_H_
 #define GYMRPC_SERVER_ENV_HANDLERS_H_

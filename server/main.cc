@@ -2,7 +2,6 @@
 // drains (new calls get UNAVAILABLE for --drain_seconds, calls in flight finish) and exits 0.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -20,7 +19,7 @@
 #include "gflags/gflags.h"
 #include "glog/logging.h"
 #include "server/env_handlers.h"
-#include "server/env_service.h"
+#include "server/env_server.h"
 #include "server/session_store.h"
 
 DEFINE_string(host, "127.0.0.1",
@@ -33,6 +32,10 @@ DEFINE_int32(max_envs, 1024,
 DEFINE_int32(vector_threads, 0,
              "Threads that step the copies of vector environments, the calling gRPC thread "
              "included, shared by all of them; 0 means one per core.");
+DEFINE_int32(io_threads, 1,
+             "Threads that receive and answer calls, each on a completion queue of its own. One "
+             "answers a client fastest (no hand-over between threads); more answer many clients "
+             "with slow steps (the elevator's) in parallel.");
 DEFINE_int32(idle_timeout_seconds, 600,
              "Close an environment after this many seconds without a call; 0 never does.");
 DEFINE_double(drain_seconds, 1.0,
@@ -59,6 +62,7 @@ bool ValidFlags() {
   };
   check(FLAGS_port >= 0 && FLAGS_port <= 65535, "--port must be in [0, 65535]");
   check(FLAGS_max_envs > 0, "--max_envs must be positive");
+  check(FLAGS_io_threads >= 1, "--io_threads must be >= 1");
   check(FLAGS_vector_threads >= 0, "--vector_threads must be >= 0");
   check(FLAGS_idle_timeout_seconds >= 0, "--idle_timeout_seconds must be >= 0");
   check(FLAGS_drain_seconds >= 0, "--drain_seconds must be >= 0");
@@ -100,9 +104,8 @@ int main(int argc, char** argv) {
           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   gymrpc::ThreadPool vector_pool(vector_threads);
   gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool);
-  gymrpc::server::EnvService service(handlers);
+  gymrpc::server::EnvServer env_server(handlers, FLAGS_io_threads);
 
-  grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   // gRPC shares ports between processes by default (SO_REUSEPORT): a second server on a busy
@@ -111,31 +114,34 @@ int main(int argc, char** argv) {
   int port = 0;
   builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), grpc::InsecureServerCredentials(),
                            &port);
-  builder.RegisterService(&service);
+  env_server.AddTo(builder);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {
     LOG(ERROR) << "cannot listen on " << HostPort(FLAGS_host, FLAGS_port)
                << " (is the port in use, or the address not on this machine?)";
     return EXIT_FAILURE;
   }
+  env_server.Start(server.get());
   std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
   LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
             << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds
-            << " --vector_threads=" << vector_threads;
+            << " --io_threads=" << FLAGS_io_threads << " --vector_threads=" << vector_threads;
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
   LOG(INFO) << "received " << strsignal(signal_number) << "; draining calls in flight";
   const auto deadline =
       std::chrono::system_clock::now() + std::chrono::seconds(FLAGS_shutdown_grace_seconds);
-  server->GetHealthCheckService()->SetServingStatus(false);
-  service.StartDraining();
+  env_server.StartDraining();
   std::this_thread::sleep_for(std::chrono::duration<double>(FLAGS_drain_seconds));
-  if (!service.WaitForCallsInFlight(deadline)) {
+  const bool calls_done = env_server.WaitForCallsInFlight(deadline);
+  if (!calls_done) {
     LOG(WARNING) << "calls still in flight after --shutdown_grace_seconds; cancelling them";
   }
-  server->Shutdown(deadline);
-  server->Wait();
+  // With no call left, nothing is lost by closing the connections at once; waiting would wait
+  // for idle clients to acknowledge gRPC's graceful GOAWAY, which a client with no call in
+  // flight reads only at its next backup poll (every 5 s).
+  env_server.Shutdown(calls_done ? std::chrono::system_clock::now() : deadline);
   LOG(INFO) << "stopped";
   return EXIT_SUCCESS;
 }

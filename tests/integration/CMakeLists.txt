@@ -9,6 +9,8 @@ gymrpc_set_warnings(gymrpc_server_process)
 
 gymrpc_add_test(NAME remote_env_test SOURCES remote_env_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
+gymrpc_add_test(NAME concurrent_clients_test SOURCES concurrent_clients_test.cc
+                LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME remote_vector_env_test SOURCES remote_vector_env_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME session_stream_test SOURCES session_stream_test.cc
@@ -18,28 +20,6 @@ gymrpc_add_test(NAME server_errors_test SOURCES server_errors_test.cc
 gymrpc_add_test(NAME server_lifecycle_test SOURCES server_lifecycle_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 
-# Stubs of gRPC's own health and reflection services, to check that the server offers them.
-# (protobuf_generate mislays the outputs of protos outside the source tree, hence the command.)
-set(grpc_proto_dir /usr/share/grpc-proto)
-set(grpc_service_protos grpc/health/v1/health grpc/reflection/v1alpha/reflection)
-set(grpc_service_sources)
-foreach(name ${grpc_service_protos})
-  set(outputs ${CMAKE_CURRENT_BINARY_DIR}/${name}.pb.cc ${CMAKE_CURRENT_BINARY_DIR}/${name}.pb.h
-              ${CMAKE_CURRENT_BINARY_DIR}/${name}.grpc.pb.cc
-              ${CMAKE_CURRENT_BINARY_DIR}/${name}.grpc.pb.h)
-  add_custom_command(
-    OUTPUT ${outputs}
-    COMMAND protobuf::protoc -I ${grpc_proto_dir} --cpp_out=${CMAKE_CURRENT_BINARY_DIR}
-            --grpc_out=${CMAKE_CURRENT_BINARY_DIR}
-            --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
-            ${grpc_proto_dir}/${name}.proto
-    DEPENDS ${grpc_proto_dir}/${name}.proto
-    VERBATIM)
-  list(APPEND grpc_service_sources ${outputs})
-endforeach()
-add_library(grpc_service_protos ${grpc_service_sources})
-target_link_libraries(grpc_service_protos PUBLIC protobuf::libprotobuf gRPC::grpc++)
-target_include_directories(grpc_service_protos PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(server_lifecycle_test PRIVATE grpc_service_protos)
 
 # The agents' learning targets, over the wire (ctest -L learning).

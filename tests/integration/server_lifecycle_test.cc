@@ -41,6 +41,50 @@ TEST(ServerLifecycleTest, ReportsTheRealPortAndServesHealth) {
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
 }
 
+TEST(ServerLifecycleTest, HealthNamesTheServicesItKnows) {
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  ASSERT_NE(server, nullptr);
+  auto health = grpc::health::v1::Health::NewStub(ChannelTo(*server));
+  grpc::ClientContext context;
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service("gymrpc.v1.EnvService");
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(health->Check(&context, request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  grpc::ClientContext unknown_context;
+  request.set_service("no.such.Service");
+  const grpc::Status unknown = health->Check(&unknown_context, request, &response);
+  EXPECT_EQ(unknown.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_THAT(unknown.error_message(), HasSubstr("no.such.Service"));
+}
+
+TEST(ServerLifecycleTest, HealthSaysNotServingWhileDraining) {
+  // A drain long enough to be seen; the Watch stream says when it starts.
+  std::unique_ptr<testing::ServerProcess> server = StartOrDie({"--drain_seconds=5"});
+  ASSERT_NE(server, nullptr);
+  auto health = grpc::health::v1::Health::NewStub(ChannelTo(*server));
+  grpc::ClientContext watch_context;
+  grpc::health::v1::HealthCheckRequest request;
+  auto watch = health->Watch(&watch_context, request);
+  grpc::health::v1::HealthCheckResponse update;
+  ASSERT_TRUE(watch->Read(&update));
+  EXPECT_EQ(update.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+
+  int exit_code = -1;
+  std::thread stopper([&] { exit_code = server->Stop(); });
+  ASSERT_TRUE(watch->Read(&update));
+  EXPECT_EQ(update.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  grpc::ClientContext check_context;
+  grpc::health::v1::HealthCheckResponse checked;
+  ASSERT_TRUE(health->Check(&check_context, request, &checked).ok());
+  EXPECT_EQ(checked.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  // The server ends the stream when it stops.
+  EXPECT_FALSE(watch->Read(&update));
+  EXPECT_EQ(watch->Finish().error_code(), grpc::StatusCode::UNAVAILABLE);
+  stopper.join();
+  EXPECT_EQ(exit_code, 0);
+}
+
 TEST(ServerLifecycleTest, ReflectionListsTheService) {
   std::unique_ptr<testing::ServerProcess> server = StartOrDie();
   ASSERT_NE(server, nullptr);

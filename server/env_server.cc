@@ -1,0 +1,124 @@
+#include "server/env_server.h"
+
+#include <functional>
+
+#include "glog/logging.h"
+#include "wire/convert.h"
+
+namespace gymrpc::server {
+
+EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue)
+    : io(std::move(queue)),
+      end_idle_sessions([this] {
+        // A copy: ending a stream does not erase it at once, but nothing here should rely on it.
+        const std::vector<SessionCall*> sessions(io.sessions().begin(), io.sessions().end());
+        for (SessionCall* session : sessions) session->EndIfIdle(CallTracker::Unavailable());
+      }),
+      stop([this] { io.Stop(); }) {}
+
+EnvServer::EnvServer(EnvHandlers& handlers, int io_threads)
+    : handlers_(handlers), io_thread_count_(io_threads) {
+  CHECK_GE(io_threads, 1);
+  using Service = v1::EnvService::AsyncService;
+  AddEnvMethod(&Service::RequestListEnvs, &EnvHandlers::ListEnvs);
+  AddEnvMethod(&Service::RequestMake, &EnvHandlers::Make);
+  AddEnvMethod(&Service::RequestReset, &EnvHandlers::Reset);
+  AddEnvMethod(&Service::RequestStep, &EnvHandlers::Step);
+  AddEnvMethod(&Service::RequestRender, &EnvHandlers::Render);
+  AddEnvMethod(&Service::RequestClose, &EnvHandlers::Close);
+  AddEnvMethod(&Service::RequestGetTransitionModel, &EnvHandlers::GetTransitionModel);
+  AddEnvMethod(&Service::RequestVectorReset, &EnvHandlers::VectorReset);
+  AddEnvMethod(&Service::RequestVectorStep, &EnvHandlers::VectorStep);
+  AddUnaryMethod(UnaryMethod<HealthService::Request, HealthService::Response>{
+      .await =
+          [this](grpc::ServerContext* context, HealthService::Request* request,
+                 grpc::ServerAsyncResponseWriter<HealthService::Response>* responder,
+                 grpc::ServerCompletionQueue* queue, void* tag) {
+            health_.RequestCheck(context, request, responder, queue, queue, tag);
+          },
+      .answer =
+          [this](const HealthService::Request& request, HealthService::Response* response) {
+            return health_.Answer(request, response);
+          }});
+  await_first_calls_.push_back([this](IoQueue& io) { SessionCall::Await(io, session_services_); });
+}
+
+template <typename Service, typename Request, typename Response, typename Handle>
+void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Request*,
+                                                    grpc::ServerAsyncResponseWriter<Response>*,
+                                                    grpc::CompletionQueue*,
+                                                    grpc::ServerCompletionQueue*, void*),
+                             Handle handle) {
+  AddUnaryMethod(UnaryMethod<Request, Response>{
+      .await =
+          [this, await](grpc::ServerContext* context, Request* request,
+                        grpc::ServerAsyncResponseWriter<Response>* responder,
+                        grpc::ServerCompletionQueue* queue, void* tag) {
+            (service_.*await)(context, request, responder, queue, queue, tag);
+          },
+      .answer =
+          [this, handle](const Request& request, Response* response) {
+            if (!tracker_.Begin()) return CallTracker::Unavailable();
+            const absl::Status status = std::invoke(handle, handlers_, request, response);
+            tracker_.End();
+            return wire::ToGrpcStatus(status);
+          }});
+}
+
+template <typename Request, typename Response>
+void EnvServer::AddUnaryMethod(UnaryMethod<Request, Response> method) {
+  auto stored = std::make_shared<UnaryMethod<Request, Response>>(std::move(method));
+  await_first_calls_.push_back(
+      [stored = stored.get()](IoQueue& io) { UnaryCall<Request, Response>::Await(io, *stored); });
+  methods_.push_back(std::move(stored));
+}
+
+EnvServer::~EnvServer() {
+  if (server_ != nullptr) Shutdown(std::chrono::system_clock::now());
+}
+
+void EnvServer::AddTo(grpc::ServerBuilder& builder) {
+  builder.RegisterService(&service_);
+  builder.RegisterService(&health_);
+  for (int i = 0; i < io_thread_count_; ++i) {
+    io_threads_.push_back(std::make_unique<IoThread>(builder.AddCompletionQueue()));
+  }
+}
+
+void EnvServer::Start(grpc::Server* server) {
+  server_ = server;
+  for (std::unique_ptr<IoThread>& io_thread : io_threads_) {
+    IoQueue& io = io_thread->io;
+    io_thread->thread = std::thread([this, &io] {
+      for (const std::function<void(IoQueue&)>& await_first_call : await_first_calls_) {
+        await_first_call(io);
+      }
+      while (io.CompleteNext()) {
+      }
+    });
+  }
+}
+
+void EnvServer::StartDraining() {
+  tracker_.StartDraining();
+  health_.StopServing();
+  // The sessions belong to their io threads: each ends its own.
+  for (std::unique_ptr<IoThread>& io_thread : io_threads_) {
+    io_thread->drain_alarm.Set(io_thread->io.queue(), std::chrono::system_clock::now(),
+                               io_thread->end_idle_sessions.tag());
+  }
+}
+
+void EnvServer::Shutdown(std::chrono::system_clock::time_point deadline) {
+  if (server_ == nullptr) return;
+  health_.EndWatches();
+  server_->Shutdown(deadline);
+  for (std::unique_ptr<IoThread>& io_thread : io_threads_) {
+    io_thread->stop_alarm.Set(io_thread->io.queue(), std::chrono::system_clock::now(),
+                              io_thread->stop.tag());
+  }
+  for (std::unique_ptr<IoThread>& io_thread : io_threads_) io_thread->thread.join();
+  server_ = nullptr;
+}
+
+}  // namespace gymrpc::server

@@ -1,0 +1,97 @@
+// EnvServer: gymrpc's gRPC services on the async API. Each io thread drives a completion queue
+// of its own and answers the calls that come on it inline: the thread that reads a request off
+// the socket also steps the environment and writes the answer, with no hand-over to another
+// thread. On the 2-core machine that halves the cost of a step over the wire against gRPC's
+// callback API, whose calls hop between threads (bench/README.md has the figures). One io
+// thread is the fastest for one client; more serve many clients with slow steps in parallel,
+// at the price of hand-overs (gRPC's pollers then take each other's socket events).
+//
+// Draining (call_tracker.h): from StartDraining() on, the health service says NOT_SERVING, new
+// calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams are ended,
+// and the calls in flight finish; only then does Shutdown stop gRPC.
+#ifndef GYMRPC_SERVER_ENV_SERVER_H_
+#define GYMRPC_SERVER_ENV_SERVER_H_
+
+#include <grpcpp/alarm.h>
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "gymrpc/v1/env_service.grpc.pb.h"
+#include "server/call_tracker.h"
+#include "server/completion_event.h"
+#include "server/env_handlers.h"
+#include "server/health_service.h"
+#include "server/io_queue.h"
+#include "server/session_call.h"
+#include "server/unary_call.h"
+
+namespace gymrpc::server {
+
+class EnvServer {
+ public:
+  // `handlers` must outlive the server; `io_threads` >= 1.
+  EnvServer(EnvHandlers& handlers, int io_threads);
+  // Shuts down if Shutdown was not called.
+  ~EnvServer();
+  EnvServer(const EnvServer&) = delete;
+  EnvServer& operator=(const EnvServer&) = delete;
+
+  // Registers the services and the io threads' completion queues; before BuildAndStart.
+  void AddTo(grpc::ServerBuilder& builder);
+  // Starts the io threads; after BuildAndStart gave `server`.
+  void Start(grpc::Server* server);
+
+  // NOT_SERVING, new calls UNAVAILABLE and idle Session streams ended, from now on.
+  void StartDraining();
+  // Waits until no call is in flight or `deadline` passes; true when none is.
+  bool WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
+    return tracker_.WaitForCallsInFlight(deadline);
+  }
+  // Shuts gRPC down (cancelling the calls still in flight at `deadline`) and joins the io
+  // threads.
+  void Shutdown(std::chrono::system_clock::time_point deadline);
+
+ private:
+  struct IoThread {
+    explicit IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue);
+    IoQueue io;
+    FunctionEvent end_idle_sessions;
+    FunctionEvent stop;
+    grpc::Alarm drain_alarm;
+    grpc::Alarm stop_alarm;
+    std::thread thread;
+  };
+
+  // Serves a unary method of EnvService: `await` is the AsyncService's Request method,
+  // `handle` the EnvHandlers member that answers it.
+  template <typename Service, typename Request, typename Response, typename Handle>
+  void AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Request*,
+                                           grpc::ServerAsyncResponseWriter<Response>*,
+                                           grpc::CompletionQueue*, grpc::ServerCompletionQueue*,
+                                           void*),
+                    Handle handle);
+  template <typename Request, typename Response>
+  void AddUnaryMethod(UnaryMethod<Request, Response> method);
+
+  EnvHandlers& handlers_;
+  CallTracker tracker_;
+  v1::EnvService::AsyncService service_;
+  HealthService health_;
+  const SessionServices session_services_{service_, handlers_, tracker_};
+  // The methods' descriptions, which their calls point to, and what awaits each one's first call
+  // on a queue.
+  std::vector<std::shared_ptr<void>> methods_;
+  std::vector<std::function<void(IoQueue&)>> await_first_calls_;
+  std::vector<std::unique_ptr<IoThread>> io_threads_;
+  const int io_thread_count_;
+  grpc::Server* server_ = nullptr;
+};
+
+}  // namespace gymrpc::server
+
+#endif  // GYMRPC_SERVER_ENV_SERVER_H_

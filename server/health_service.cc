@@ -1,0 +1,66 @@
+#include "server/health_service.h"
+
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+
+namespace gymrpc::server {
+namespace {
+
+bool Offered(const std::string& service) {
+  return service.empty() || service == "gymrpc.v1.EnvService";
+}
+
+}  // namespace
+
+HealthService::Response::ServingStatus HealthService::StatusOf(const std::string& service) const {
+  if (!Offered(service)) return Response::SERVICE_UNKNOWN;
+  return serving_ ? Response::SERVING : Response::NOT_SERVING;
+}
+
+grpc::Status HealthService::Answer(const Request& request, Response* response) const {
+  if (!Offered(request.service())) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND,
+                        absl::StrCat("this server offers no service named \"", request.service(),
+                                     "\"; it offers \"\" and gymrpc.v1.EnvService"));
+  }
+  std::lock_guard lock(mu_);
+  response->set_status(StatusOf(request.service()));
+  return grpc::Status::OK;
+}
+
+void HealthService::StopServing() {
+  std::lock_guard lock(mu_);
+  serving_ = false;
+  changed_.notify_all();
+}
+
+void HealthService::EndWatches() {
+  std::lock_guard lock(mu_);
+  watches_ended_ = true;
+  changed_.notify_all();
+}
+
+grpc::Status HealthService::Watch(grpc::ServerContext* context, const Request* request,
+                                  grpc::ServerWriter<Response>* writer) {
+  std::unique_lock lock(mu_);
+  bool first = true;
+  Response::ServingStatus sent = Response::UNKNOWN;
+  while (!watches_ended_ && !context->IsCancelled()) {
+    const Response::ServingStatus now = StatusOf(request->service());
+    if (first || now != sent) {
+      Response response;
+      response.set_status(now);
+      lock.unlock();
+      if (!writer->Write(response)) return grpc::Status::OK;  // the client went away
+      lock.lock();
+      first = false;
+      sent = now;
+    }
+    // Woken by a change; the timeout notices a cancelled client.
+    changed_.wait_for(lock, std::chrono::milliseconds(100));
+  }
+  return grpc::Status(grpc::StatusCode::UNAVAILABLE, "gymrpc-server is shutting down");
+}
+
+}  // namespace gymrpc::server
