@@ -1,6 +1,8 @@
 #include "envs/vector_env.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -166,12 +168,31 @@ absl::StatusOr<VectorStepResult> VectorEnv::Step(const Tensor& actions) {
   return result;
 }
 
+bool VectorEnv::runs_in_parallel() const {
+  return pool_ != nullptr && pool_->num_threads() > 1 && num_envs() > 1 &&
+         work_seconds_ >= std::chrono::duration<double>(parallel_work_threshold_).count();
+}
+
 void VectorEnv::ForEachCopy(absl::FunctionRef<void(int64_t)> fn) {
-  if (pool_ == nullptr) {
-    for (int64_t i = 0; i < num_envs(); ++i) fn(i);
+  // The work is the sum of the copies' own times: what one thread would take. Measured per copy,
+  // it leaves out the pool's wake-ups, which would otherwise keep a vector environment on the
+  // pool that a slow first call put there.
+  std::atomic<int64_t> work_nanoseconds = 0;
+  auto timed = [&](int64_t i) {
+    const auto start = std::chrono::steady_clock::now();
+    fn(i);
+    work_nanoseconds += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::steady_clock::now() - start)
+                            .count();
+  };
+  if (runs_in_parallel()) {
+    pool_->ParallelFor(num_envs(), timed);
   } else {
-    pool_->ParallelFor(num_envs(), fn);
+    for (int64_t i = 0; i < num_envs(); ++i) timed(i);
   }
+  const double seconds = static_cast<double>(work_nanoseconds.load()) * 1e-9;
+  constexpr double kWeight = 0.2;  // of the newest call: a few calls forget a slow spell
+  work_seconds_ = work_seconds_ == 0 ? seconds : (1 - kWeight) * work_seconds_ + kWeight * seconds;
 }
 
 absl::Status VectorEnv::CheckCanStep() const {

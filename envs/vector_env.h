@@ -61,6 +61,7 @@
 #ifndef GYMRPC_ENVS_VECTOR_ENV_H_
 #define GYMRPC_ENVS_VECTOR_ENV_H_
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -82,7 +83,9 @@ class VectorEnv {
  public:
   // InvalidArgument for no copies, a null copy, or copies whose spaces differ; Unimplemented
   // for spaces that cannot be batched (BatchSpace). `pool` (not owned) may be null: the copies
-  // then step one after the other on the caller's thread.
+  // then step one after the other on the caller's thread. With a pool, they step on it only
+  // when stepping them all takes long enough to pay for waking its threads (see
+  // kParallelWorkThreshold): 16 CartPoles take 28 us, about what a wake-up costs.
   static absl::StatusOr<std::unique_ptr<VectorEnv>> Create(
       std::vector<std::unique_ptr<Env>> envs,
       AutoresetMode autoreset_mode = AutoresetMode::kNextStep, ThreadPool* pool = nullptr);
@@ -101,6 +104,17 @@ class VectorEnv {
   // Steps every copy with its row of `actions`, autoresetting as autoreset_mode() says.
   absl::StatusOr<VectorStepResult> Step(const Tensor& actions);
 
+  // The work of one call over all copies, above which they run on the pool: a little more than
+  // two thread wake-ups on the 2-core development machine.
+  static constexpr std::chrono::microseconds kParallelWorkThreshold{60};
+  // Whether the next call runs on the pool: the measured work of recent calls is above the
+  // threshold.
+  bool runs_in_parallel() const;
+  // Replaces kParallelWorkThreshold for this vector environment (0: always on the pool).
+  void set_parallel_work_threshold(std::chrono::microseconds threshold) {
+    parallel_work_threshold_ = threshold;
+  }
+
  private:
   enum class Phase { kNeedsReset, kRunning, kEnded };
   struct CopyStep;
@@ -108,6 +122,8 @@ class VectorEnv {
   VectorEnv(std::vector<std::unique_ptr<Env>> envs, AutoresetMode autoreset_mode, ThreadPool* pool,
             Space observation_space, Space action_space);
 
+  // Runs fn(i) for every copy, on the pool when runs_in_parallel(), and updates the estimate of
+  // a call's work.
   void ForEachCopy(absl::FunctionRef<void(int64_t)> fn);
   absl::Status CheckCanStep() const;
   // The copies' actions, each checked against the single action space.
@@ -124,6 +140,10 @@ class VectorEnv {
   Space observation_space_;
   Space action_space_;
   std::vector<Phase> phases_;
+  // A moving average of the time a call over all copies takes on one thread, in seconds; the
+  // first call runs on the caller's thread to measure it.
+  double work_seconds_ = 0;
+  std::chrono::microseconds parallel_work_threshold_ = kParallelWorkThreshold;
   std::vector<int64_t> observations_shape_;  // (N, *single shape)
   Tensor::Storage observations_;             // The copies' last observations, stacked.
 };

@@ -2,6 +2,7 @@
 // drains (new calls get UNAVAILABLE for --drain_seconds, calls in flight finish) and exits 0.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
+#include <malloc.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
   if (!ValidFlags()) return EXIT_FAILURE;
+  // glibc gives the top of a thread's heap back to the kernel whenever more than 128 KiB of it
+  // is free, and each give-back flushes the TLBs of every CPU: a vector step's response frees
+  // that much, so it paid a flush per call (8% of the server's time at 256 Taxi copies).
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
 
   // Block the stop signals in every thread (gRPC's threads inherit this mask); main waits for
   // them with sigwait, so no handler runs in signal context.

@@ -1,10 +1,14 @@
 // UnaryCall: one unary RPC on the async API, answered inline by the io thread that receives it
 // (a step takes microseconds; a hand-over to another thread would cost more than the step).
 // Each call object first awaits the next call of its method; when one arrives, it makes the
-// object that awaits the one after, answers, finishes and deletes itself.
+// object that awaits the one after, answers, finishes and deletes itself. Its request and
+// response live on an arena of the call's, freed at once with it: a vector step's response
+// holds a Struct of infos per copy, and freeing them one by one was the largest cost of a
+// 256-copy Taxi step.
 #ifndef GYMRPC_SERVER_UNARY_CALL_H_
 #define GYMRPC_SERVER_UNARY_CALL_H_
 
+#include <google/protobuf/arena.h>
 #include <grpcpp/grpcpp.h>
 
 #include <functional>
@@ -42,9 +46,9 @@ class UnaryCall final : public CompletionEvent {
     }
     Await(io_, method_);
     answered_ = true;
-    const grpc::Status status = method_.answer(request_, &response_);
+    const grpc::Status status = method_.answer(*request_, response_);
     if (status.ok()) {
-      responder_.Finish(response_, status, tag());
+      responder_.Finish(*response_, status, tag());
     } else {
       responder_.FinishWithError(status, tag());
     }
@@ -54,15 +58,16 @@ class UnaryCall final : public CompletionEvent {
   UnaryCall(IoQueue& io, const UnaryMethod<Request, Response>& method)
       : io_(io), method_(method), responder_(&context_) {
     io_.CallBegins();
-    method_.await(&context_, &request_, &responder_, io_.queue(), tag());
+    method_.await(&context_, request_, &responder_, io_.queue(), tag());
   }
   ~UnaryCall() override { io_.CallEnds(); }
 
   IoQueue& io_;
   const UnaryMethod<Request, Response>& method_;
   grpc::ServerContext context_;
-  Request request_;
-  Response response_;
+  google::protobuf::Arena arena_;
+  Request* request_ = google::protobuf::Arena::CreateMessage<Request>(&arena_);
+  Response* response_ = google::protobuf::Arena::CreateMessage<Response>(&arena_);
   grpc::ServerAsyncResponseWriter<Response> responder_;
   bool answered_ = false;
 };

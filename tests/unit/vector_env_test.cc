@@ -490,6 +490,7 @@ TEST(VectorEnvThreadsTest, ResultsDoNotDependOnTheNumberOfThreads) {
       for (int threads : {0, 1, 4}) {
         ThreadPool pool(threads);
         auto vec = MakeVec(id, 8, mode, &pool, kwargs);
+        vec->set_parallel_work_threshold(std::chrono::microseconds(0));
         EXPECT_TRUE(Rollout(*vec, 21, 200) == expected) << id << " with " << threads << " threads";
       }
     }
@@ -507,11 +508,60 @@ TEST(VectorEnvThreadsTest, VectorEnvironmentsShareAPoolFromSeveralThreads) {
   for (uint64_t seed = 0; seed < 3; ++seed) {
     threads.emplace_back([&, seed] {
       auto vec = MakeVec("CartPole-v1", 6, AutoresetMode::kNextStep, &pool);
+      vec->set_parallel_work_threshold(std::chrono::microseconds(0));
       actual[seed] = Rollout(*vec, seed, 150);
     });
   }
   for (std::thread& t : threads) t.join();
   for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(actual[i] == expected[i]) << "seed " << i;
+}
+
+// A copy whose steps take at least 200 us: CartPole-v1 and a sleep.
+class SlowCartPole final : public Env {
+ public:
+  SlowCartPole() : inner_(MakeSingle("CartPole-v1")) {}
+  const Space& observation_space() const override { return inner_->observation_space(); }
+  const Space& action_space() const override { return inner_->action_space(); }
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override {
+    return inner_->Reset(seed, options);
+  }
+  absl::StatusOr<StepResult> Step(const Tensor& action) override {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    return inner_->Step(action);
+  }
+  absl::StatusOr<RenderFrame> Render() override { return inner_->Render(); }
+
+ private:
+  std::unique_ptr<Env> inner_;
+};
+
+TEST(VectorEnvThreadsTest, OnlyCopiesWorthWakingThreadsForStepOnThePool) {
+  ThreadPool pool(2);
+  auto cheap = MakeVec("CartPole-v1", 8, AutoresetMode::kNextStep, &pool);
+  std::vector<std::unique_ptr<Env>> slow_copies;
+  for (int i = 0; i < 8; ++i) slow_copies.push_back(std::make_unique<SlowCartPole>());
+  absl::StatusOr<std::unique_ptr<VectorEnv>> slow =
+      VectorEnv::Create(std::move(slow_copies), AutoresetMode::kNextStep, &pool);
+  ASSERT_TRUE(slow.ok()) << slow.status();
+  // 8 CartPole steps take about 14 us, 8 slow ones at least 1.6 ms: far from the threshold on
+  // either side. A cheap call that the machine preempts may look slow for a few calls after.
+  const Tensor actions(DType::kInt64, {8}, std::vector<int64_t>(8, 1));
+  int cheap_parallel_calls = 0;
+  int slow_parallel_calls = 0;
+  ASSERT_TRUE(cheap->Reset(0, {}).ok());
+  ASSERT_TRUE((*slow)->Reset(0, {}).ok());
+  for (int t = 0; t < 20; ++t) {
+    ASSERT_TRUE(cheap->Step(actions).ok());
+    ASSERT_TRUE((*slow)->Step(actions).ok());
+    cheap_parallel_calls += cheap->runs_in_parallel();
+    slow_parallel_calls += (*slow)->runs_in_parallel();
+  }
+  EXPECT_LE(cheap_parallel_calls, 5);
+  EXPECT_EQ(slow_parallel_calls, 20);
+  // Without a pool there is nothing to run on.
+  auto alone = MakeVec("CartPole-v1", 8);
+  alone->set_parallel_work_threshold(std::chrono::microseconds(0));
+  EXPECT_FALSE(alone->runs_in_parallel());
 }
 
 }  // namespace
