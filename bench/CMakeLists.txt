@@ -47,6 +47,10 @@ target_link_libraries(training_throughput_bench PRIVATE gymrpc_bench_support
                                                         gymrpc_physics gflags)
 gymrpc_set_warnings(training_throughput_bench)
 
+add_executable(training_speed_bench training_speed_bench.cc)
+target_link_libraries(training_speed_bench PRIVATE gymrpc_bench_server gymrpc_train gflags)
+gymrpc_set_warnings(training_speed_bench)
+
 # Smoke tests, in the normal suite (label `bench`; `ctest -LE bench` leaves them out): a tiny
 # run of each figure bench must print one valid JSON object per figure with every key, and the
 # figures named. The top level enables testing only after this directory, hence
@@ -70,6 +74,13 @@ if(GYMRPC_SYSTEM_PYTHON)
            COMMAND ${smoke} --expect=training_throughput/dqn_CartPole-v1
                    --expect=training_throughput/dqn_CartPole-v1_x4
                    $<TARGET_FILE:training_throughput_bench> --steps=300 --runs=1 --num_envs=4)
+  add_test(NAME bench.training_speed_smoke
+           COMMAND ${smoke} --comparisons --expect=training_speed/dqn_CartPole-v1
+                   --expect=training_speed/ddpg_Pendulum-v1
+                   $<TARGET_FILE:training_speed_bench> --seeds=1 --dqn_num_envs=2
+                   --dqn_max_steps=1500 --dqn_eval_every=500 --dqn_eval_episodes=1
+                   --ddpg_steps=300)
   set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke
-                       bench.training_throughput_smoke PROPERTIES LABELS bench TIMEOUT 60)
+                       bench.training_throughput_smoke bench.training_speed_smoke
+                       PROPERTIES LABELS bench TIMEOUT 60)
 endif()

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""The benchmark suite's report: reads the figures (JSON lines, bench/figure.h's schema) and
-env_step_bench's Google Benchmark JSON, prints one Markdown table and writes the same as JSON.
+"""The benchmark suite's report: reads the figures (JSON lines, bench/figure.h's schema), the
+training-speed comparisons (JSON lines, training_speed_bench's) and env_step_bench's Google
+Benchmark JSON, prints Markdown tables and writes the same as JSON.
 
-    report.py --figures wire.jsonl --env-step env_step.json --out bench/results.json
+    report.py --figures wire.jsonl --comparisons speed.jsonl --env-step env_step.json \
+        --out bench/results.json
 
 scripts/bench runs it; smoke_test.py reuses parse_figures to check a bench's output.
 """
@@ -19,8 +21,25 @@ BOOL_KEYS = ("higher_is_better", "single_value")
 FIGURE_KEYS = ("name", "unit") + NUMBER_KEYS + BOOL_KEYS
 
 
+# Every comparison line of training_speed_bench has these (bench/README.md).
+COMPARISON_NUMBER_KEYS = ("runs", "reached", "training_seconds_p50", "training_seconds_max",
+                          "wall_seconds_p50", "steps_p50", "steps_per_second_p50", "result_p50",
+                          "reference_seconds", "ratio", "target_ratio")
+COMPARISON_KEYS = ("name", "task", "result_unit", "reference") + COMPARISON_NUMBER_KEYS
+
+
+def parse_comparisons(text):
+    """The comparisons of training_speed_bench's stdout; ValueError on a bad line."""
+    return parse_lines(text, COMPARISON_KEYS, COMPARISON_NUMBER_KEYS, ())
+
+
 def parse_figures(text):
     """The figures of a bench's stdout, one JSON object a line; ValueError on a bad line."""
+    return parse_lines(text, FIGURE_KEYS, NUMBER_KEYS, BOOL_KEYS)
+
+
+def parse_lines(text, keys, number_keys, bool_keys):
+    """One JSON object a line, each with `keys`; ValueError on a bad line."""
     figures = []
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():
@@ -31,13 +50,13 @@ def parse_figures(text):
             raise ValueError(f"line {number} is not JSON ({error}): {line!r}") from None
         if not isinstance(figure, dict):
             raise ValueError(f"line {number} is not a JSON object: {line!r}")
-        missing = [key for key in FIGURE_KEYS if key not in figure]
+        missing = [key for key in keys if key not in figure]
         if missing:
             raise ValueError(f"line {number} lacks {', '.join(missing)}: {line!r}")
-        for key in NUMBER_KEYS:
+        for key in number_keys:
             if not isinstance(figure[key], (int, float)) or isinstance(figure[key], bool):
                 raise ValueError(f"line {number}: {key} is not a number: {line!r}")
-        for key in BOOL_KEYS:
+        for key in bool_keys:
             if not isinstance(figure[key], bool):
                 raise ValueError(f"line {number}: {key} is not true or false: {line!r}")
         figures.append(figure)
@@ -125,13 +144,39 @@ def markdown(report):
     if report["env_step"]:
         notes.append("- env_step/*: env_step_bench's BM_Step, mean CPU time of one step "
                      "(episode resets included), no server and no network")
-    return "\n".join(lines + [""] + notes) + "\n"
+    return "\n".join(lines + [""] + notes + comparison_markdown(report["comparisons"])) + "\n"
+
+
+def comparison_markdown(comparisons):
+    """The training-speed table: gymrpc's medians beside the quoted reference."""
+    if not comparisons:
+        return []
+    lines = [
+        "",
+        "| training | gymrpc: training time p50 (max) | steps/s p50 | result p50 (reached) "
+        "| reference | ratio | target |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    notes = []
+    for c in comparisons:
+        met = "met" if c["ratio"] <= c["target_ratio"] else "missed"
+        lines.append(
+            f"| {c['name']} | {c['training_seconds_p50']:.2f} s ({c['training_seconds_max']:.2f}"
+            f" s) | {c['steps_per_second_p50']:.0f} | {c['result_p50']:.6g} "
+            f"({c['reached']}/{c['runs']}) | {c['reference_seconds']:.3g} s | "
+            f"{c['ratio']:.2f}x | ≤ {c['target_ratio']:g}x: {met} |")
+        notes.append(f"- {c['name']}: {c['task']}; result: {c['result_unit']}; training time "
+                     f"without the evaluations (wall time with them, p50: "
+                     f"{c['wall_seconds_p50']:.2f} s); reference: {c['reference']}")
+    return lines + [""] + notes
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--figures", action="append", default=[],
                         help="a file of figures, one JSON object a line (repeatable)")
+    parser.add_argument("--comparisons", action="append", default=[],
+                        help="a file of training_speed_bench's comparisons (repeatable)")
     parser.add_argument("--env-step", help="env_step_bench --benchmark_format=json output")
     parser.add_argument("--out", help="where to write the report as JSON")
     parser.add_argument("--load-average",
@@ -142,6 +187,10 @@ def main():
     for path in args.figures:
         with open(path) as f:
             figures += parse_figures(f.read())
+    comparisons = []
+    for path in args.comparisons:
+        with open(path) as f:
+            comparisons += parse_comparisons(f.read())
     env_step = []
     if args.env_step:
         with open(args.env_step) as f:
@@ -152,6 +201,7 @@ def main():
         "load_average": (args.load_average
                          or " ".join(f"{load:.2f}" for load in os.getloadavg())),
         "figures": figures,
+        "comparisons": comparisons,
         "env_step": env_step,
     }
     if args.out:

@@ -2,9 +2,10 @@
 """Smoke test of a figure bench (ctest bench.*_smoke): runs it with the arguments given, and
 checks that it exits 0 and prints at least one figure, each a valid JSON object with every key
 of bench/figure.h's schema and sane values, and every figure named with --expect. Asserts
-nothing about time or memory.
+nothing about time or memory. With --comparisons, the lines are training_speed_bench's
+comparisons instead.
 
-    smoke_test.py [--expect=NAME ...] build/bench/wire_latency_bench --samples=200 --block=50
+    smoke_test.py [--comparisons] [--expect=NAME ...] build/bench/wire_latency_bench --samples=200
 """
 
 import os
@@ -34,16 +35,32 @@ def check(figure):
     return None
 
 
+def check_comparison(comparison):
+    """None, or what is wrong with a comparison's values."""
+    for key in ("runs", "training_seconds_p50", "wall_seconds_p50", "steps_p50",
+                "steps_per_second_p50", "reference_seconds", "ratio", "target_ratio"):
+        if comparison[key] <= 0:
+            return f"expected {key} > 0"
+    if not comparison["training_seconds_p50"] <= comparison["training_seconds_max"]:
+        return "expected training_seconds_p50 <= training_seconds_max"
+    if not 0 <= comparison["reached"] <= comparison["runs"]:
+        return "expected 0 <= reached <= runs"
+    return None
+
+
 def main():
     args = sys.argv[1:]
+    comparisons = "--comparisons" in args
     expected = [arg[len("--expect="):] for arg in args if arg.startswith("--expect=")]
-    command = [arg for arg in args if not arg.startswith("--expect=")]
+    command = [arg for arg in args
+               if not arg.startswith("--expect=") and arg != "--comparisons"]
     run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          timeout=50, check=False)
     if run.returncode != 0:
         sys.exit(f"{command[0]} exited with {run.returncode}; stderr:\n{run.stderr}")
     try:
-        figures = report.parse_figures(run.stdout)
+        parse = report.parse_comparisons if comparisons else report.parse_figures
+        figures = parse(run.stdout)
     except ValueError as error:
         sys.exit(f"bad output: {error}")
     if not figures:
@@ -55,7 +72,7 @@ def main():
     if missing:
         sys.exit(f"figures missing: {missing}; printed: {names}")
     for figure in figures:
-        problem = check(figure)
+        problem = check_comparison(figure) if comparisons else check(figure)
         if problem:
             sys.exit(f"{figure['name']}: {problem}: {figure}")
     sys.stdout.write(run.stdout)
