@@ -1,5 +1,5 @@
 # The C++ client library: RemoteEnv, the agent-facing Env interface, PNG output of frames.
-add_library(gymrpc_client png.cc remote_env.cc remote_vector_env.cc session_stream.cc
+add_library(gymrpc_client channel.cc png.cc remote_env.cc remote_vector_env.cc session_stream.cc
                           unary_call.cc)
 target_link_libraries(gymrpc_client PUBLIC gymrpc_common gymrpc_wire gymrpc_proto gRPC::grpc++
                                     PRIVATE PkgConfig::STB)

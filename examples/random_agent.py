@@ -7,7 +7,10 @@ through the stubs that the build generates from proto/ (there is no Python
 client library yet). Start a server first (scripts/run), then:
 
     PYTHONPATH=build/python /usr/bin/python3 examples/random_agent.py \
-        [--target=127.0.0.1:50051] [--env=Taxi-v3] [--seed=42]
+        [--target=127.0.0.1:50051] [--env=Taxi-v3] [--seed=42] [--token_file=FILE]
+
+With --token_file (for a server started with --auth_token_file), every call
+carries the file's first token as `authorization: Bearer <token>` metadata.
 
 The actions are drawn as the C++ agent draws them, from
 np.random.default_rng(seed), so both agents play the same episode.
@@ -88,20 +91,33 @@ def sample(space, rng):
     return values.reshape(tuple(box.shape)).astype(dtype)
 
 
-def play(stub, env_id, seed):
-    """Plays one episode of random actions and prints what happens."""
+def read_token(path):
+    """The first token of a token file: blank lines and '#' lines skipped."""
+    with open(path) as tokens:
+        for line in tokens:
+            token = line.strip()
+            if token and not token.startswith("#"):
+                return token
+    raise ValueError(f"the token file {path} has no token")
+
+
+def play(stub, env_id, seed, metadata=()):
+    """Plays one episode of random actions and prints what happens.
+
+    `metadata` goes with every call (the bearer token, when there is one).
+    """
+    call = {"timeout": TIMEOUT_SECONDS, "metadata": metadata}
     made = stub.Make(
-        env_service_pb2.MakeRequest(env_id=env_id, render_mode="ansi"),
-        timeout=TIMEOUT_SECONDS)
+        env_service_pb2.MakeRequest(env_id=env_id, render_mode="ansi"), **call)
     handle, spec = made.handle, made.spec
     print(f"{env_id}: observations {describe(spec.observation_space)}, "
           f"actions {describe(spec.action_space)}")
 
     reset = stub.Reset(env_service_pb2.ResetRequest(handle=handle, seed=seed),
-                       timeout=TIMEOUT_SECONDS)
+                       **call)
     print(f"reset(seed={seed}) -> {to_numpy(reset.observation)}")
     render = env_service_pb2.RenderRequest(handle=handle)
-    print(stub.Render(render, timeout=TIMEOUT_SECONDS).ansi, end="")
+    print(stub.Render(render, **call).ansi, end="")
 
     rng = np.random.default_rng(seed)
     episode_return = 0.0
@@ -110,18 +126,16 @@ def play(stub, env_id, seed):
     while not done:
         action = to_tensor(sample(spec.action_space, rng))
         step = stub.Step(
-            env_service_pb2.StepRequest(handle=handle, action=action),
-            timeout=TIMEOUT_SECONDS)
+            env_service_pb2.StepRequest(handle=handle, action=action), **call)
         episode_return += step.reward
         steps += 1
         done = step.terminated or step.truncated
-    print(stub.Render(render, timeout=TIMEOUT_SECONDS).ansi, end="")
+    print(stub.Render(render, **call).ansi, end="")
     ending = "terminated" if step.terminated else "truncated"
     print(f"episode ended after {steps} steps ({ending}), "
           f"return {episode_return:g}")
 
-    stub.Close(env_service_pb2.CloseRequest(handle=handle),
-               timeout=TIMEOUT_SECONDS)
+    stub.Close(env_service_pb2.CloseRequest(handle=handle), **call)
 
 
 def main():
@@ -133,12 +147,18 @@ def main():
                         help="the environment id to make")
     parser.add_argument("--seed", type=int, default=42,
                         help="seeds the reset and the random actions")
+    parser.add_argument("--token_file",
+                        help="the token for a server started with "
+                             "--auth_token_file (the file's first token)")
     args = parser.parse_args()
+    metadata = ()
+    if args.token_file:
+        metadata = (("authorization", f"Bearer {read_token(args.token_file)}"),)
 
     with grpc.insecure_channel(args.target) as channel:
         try:
             play(env_service_pb2_grpc.EnvServiceStub(channel), args.env,
-                 args.seed)
+                 args.seed, metadata)
         except grpc.RpcError as error:
             print(f"{args.env} on {args.target} failed: "
                   f"{error.code().name}: {error.details()}", file=sys.stderr)

@@ -1,5 +1,6 @@
 # The daemon: a library with the service (also used by the tests), and the executable.
 add_library(gymrpc_server_lib
+  authenticator.cc
   call_tracker.cc
   env_handlers.cc
   env_server.cc

@@ -24,7 +24,7 @@ bool CallTracker::Begin() {
 void CallTracker::End() { --calls_in_flight_; }
 
 bool CallTracker::WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
-  while (calls_in_flight_ > 0) {
+  while (calls_in_flight_ > 0 || open_streams_ > 0) {
     if (std::chrono::system_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }

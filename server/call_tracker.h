@@ -25,12 +25,19 @@ class CallTracker {
   // Refuses new calls from now on.
   void StartDraining() { draining_ = true; }
   bool draining() const { return draining_; }
-  // Waits until no call is in flight or `deadline` passes; true when none is.
+  // A Session stream opened, or ended (its final status sent). Streams count as in flight:
+  // from the drain on, each one ends within its current request.
+  void StreamOpened() { ++open_streams_; }
+  void StreamClosed() { --open_streams_; }
+
+  // Waits until no call is in flight and no stream is open, or `deadline` passes; true when
+  // none is.
   bool WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const;
 
  private:
   std::atomic<bool> draining_ = false;
   std::atomic<int> calls_in_flight_ = 0;
+  std::atomic<int> open_streams_ = 0;
 };
 
 }  // namespace gymrpc::server

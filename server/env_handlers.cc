@@ -109,13 +109,14 @@ EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions,
   }
 }
 
-absl::Status EnvHandlers::ListEnvs(const v1::ListEnvsRequest&,
+absl::Status EnvHandlers::ListEnvs(const std::string&, const v1::ListEnvsRequest&,
                                    v1::ListEnvsResponse* response) const {
   *response = listing_;
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse* response) {
+absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest& request,
+                               v1::MakeResponse* response) {
   if (request.env_id().empty()) {
     return absl::InvalidArgumentError(
         "env_id is empty: name an environment, e.g. \"Taxi-v3\" "
@@ -124,7 +125,9 @@ absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse*
   ASSIGN_OR_RETURN(const envs::EnvSpec* spec, registry_.Find(request.env_id()));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
-  if (request.has_num_envs()) return MakeVector(request, *spec, max_episode_steps, response);
+  if (request.has_num_envs()) {
+    return MakeVector(caller, request, *spec, max_episode_steps, response);
+  }
   if (request.autoreset_mode() != v1::AUTORESET_MODE_UNSPECIFIED) {
     return absl::InvalidArgumentError(
         "autoreset_mode applies to vector environments: set num_envs too, or leave it unset");
@@ -133,17 +136,19 @@ absl::Status EnvHandlers::Make(const v1::MakeRequest& request, v1::MakeResponse*
                    registry_.Make(request.env_id(), wire::StructFromProto(request.kwargs()),
                                   request.render_mode(), max_episode_steps));
   SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
-  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env)));
+  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env), caller));
   VLOG(1) << "made " << spec->id << " " << handle;
   response->set_handle(std::move(handle));
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::Reset(const v1::ResetRequest& request, v1::ResetResponse* response) {
-  return ResetHandle(request.handle(), request, response);
+absl::Status EnvHandlers::Reset(const std::string& caller, const v1::ResetRequest& request,
+                                v1::ResetResponse* response) {
+  return ResetHandle(caller, request.handle(), request, response);
 }
 
-absl::Status EnvHandlers::MakeVector(const v1::MakeRequest& request, const envs::EnvSpec& spec,
+absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRequest& request,
+                                     const envs::EnvSpec& spec,
                                      std::optional<int> max_episode_steps,
                                      v1::MakeResponse* response) {
   const int num_envs = request.num_envs();
@@ -171,16 +176,17 @@ absl::Status EnvHandlers::MakeVector(const v1::MakeRequest& request, const envs:
                           wire::StructFromProto(request.kwargs()), max_episode_steps, mode, pool_));
   SpecToProto(spec, vector_env->single_observation_space(), vector_env->single_action_space(),
               /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
-  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec.id, std::move(vector_env)));
+  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec.id, std::move(vector_env), caller));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
   response->set_handle(std::move(handle));
   response->set_num_envs(num_envs);
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::ResetHandle(const std::string& handle, const v1::ResetRequest& request,
+absl::Status EnvHandlers::ResetHandle(const std::string& caller, const std::string& handle,
+                                      const v1::ResetRequest& request,
                                       v1::ResetResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle, caller));
   ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Reset"));
   const Struct options = wire::StructFromProto(request.options());
   const std::optional<uint64_t> seed =
@@ -192,13 +198,14 @@ absl::Status EnvHandlers::ResetHandle(const std::string& handle, const v1::Reset
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::Step(const v1::StepRequest& request, v1::StepResponse* response) {
-  return StepHandle(request.handle(), request, response);
+absl::Status EnvHandlers::Step(const std::string& caller, const v1::StepRequest& request,
+                               v1::StepResponse* response) {
+  return StepHandle(caller, request.handle(), request, response);
 }
 
-absl::Status EnvHandlers::StepHandle(const std::string& handle, const v1::StepRequest& request,
-                                     v1::StepResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+absl::Status EnvHandlers::StepHandle(const std::string& caller, const std::string& handle,
+                                     const v1::StepRequest& request, v1::StepResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle, caller));
   ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Step"));
   if (!request.has_action()) {
     return absl::InvalidArgumentError("action is missing: set StepRequest.action to a tensor");
@@ -214,12 +221,14 @@ absl::Status EnvHandlers::StepHandle(const std::string& handle, const v1::StepRe
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::Render(const v1::RenderRequest& request, v1::RenderResponse* response) {
-  return RenderHandle(request.handle(), response);
+absl::Status EnvHandlers::Render(const std::string& caller, const v1::RenderRequest& request,
+                                 v1::RenderResponse* response) {
+  return RenderHandle(caller, request.handle(), response);
 }
 
-absl::Status EnvHandlers::RenderHandle(const std::string& handle, v1::RenderResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+absl::Status EnvHandlers::RenderHandle(const std::string& caller, const std::string& handle,
+                                       v1::RenderResponse* response) {
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle, caller));
   ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Render"));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(RenderFrame frame, env->Render());
@@ -231,18 +240,20 @@ absl::Status EnvHandlers::RenderHandle(const std::string& handle, v1::RenderResp
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::Close(const v1::CloseRequest& request, v1::CloseResponse*) {
+absl::Status EnvHandlers::Close(const std::string& caller, const v1::CloseRequest& request,
+                                v1::CloseResponse*) {
   if (request.handle().empty()) {
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
-  RETURN_IF_ERROR(sessions_.Remove(request.handle()));
+  RETURN_IF_ERROR(sessions_.Remove(request.handle(), caller));
   VLOG(1) << "closed " << request.handle();
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest& request,
+absl::Status EnvHandlers::GetTransitionModel(const std::string& caller,
+                                             const v1::GetTransitionModelRequest& request,
                                              v1::GetTransitionModelResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle()));
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle(), caller));
   ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "GetTransitionModel"));
   // The model is built with the environment and never changes, so no lock is needed.
   const TransitionModel* model = env->transition_model();
@@ -256,15 +267,16 @@ absl::Status EnvHandlers::GetTransitionModel(const v1::GetTransitionModelRequest
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::VectorReset(const v1::VectorResetRequest& request,
+absl::Status EnvHandlers::VectorReset(const std::string& caller,
+                                      const v1::VectorResetRequest& request,
                                       v1::VectorResetResponse* response) {
-  return VectorResetHandle(request.handle(), request, response);
+  return VectorResetHandle(caller, request.handle(), request, response);
 }
 
-absl::Status EnvHandlers::VectorResetHandle(const std::string& handle,
+absl::Status EnvHandlers::VectorResetHandle(const std::string& caller, const std::string& handle,
                                             const v1::VectorResetRequest& request,
                                             v1::VectorResetResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle, caller));
   ASSIGN_OR_RETURN(envs::VectorEnv * vector_env, VectorEnvOf(*session, "VectorReset"));
   const Struct options = wire::StructFromProto(request.options());
   const std::optional<uint64_t> seed =
@@ -278,15 +290,16 @@ absl::Status EnvHandlers::VectorResetHandle(const std::string& handle,
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::VectorStep(const v1::VectorStepRequest& request,
+absl::Status EnvHandlers::VectorStep(const std::string& caller,
+                                     const v1::VectorStepRequest& request,
                                      v1::VectorStepResponse* response) {
-  return VectorStepHandle(request.handle(), request, response);
+  return VectorStepHandle(caller, request.handle(), request, response);
 }
 
-absl::Status EnvHandlers::VectorStepHandle(const std::string& handle,
+absl::Status EnvHandlers::VectorStepHandle(const std::string& caller, const std::string& handle,
                                            const v1::VectorStepRequest& request,
                                            v1::VectorStepResponse* response) {
-  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle));
+  ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(handle, caller));
   ASSIGN_OR_RETURN(envs::VectorEnv * vector_env, VectorEnvOf(*session, "VectorStep"));
   if (!request.has_actions()) {
     return absl::InvalidArgumentError(
@@ -303,7 +316,8 @@ absl::Status EnvHandlers::VectorStepHandle(const std::string& handle,
   return absl::OkStatus();
 }
 
-absl::Status EnvHandlers::SessionRequest(const v1::SessionRequest& request,
+absl::Status EnvHandlers::SessionRequest(const std::string& caller,
+                                         const v1::SessionRequest& request,
                                          std::string* bound_handle, v1::SessionResponse* response) {
   const std::string* named = nullptr;
   switch (request.request_case()) {
@@ -342,17 +356,17 @@ absl::Status EnvHandlers::SessionRequest(const v1::SessionRequest& request,
         absl::StrCat("this session is bound to handle ", *bound_handle, "; a request for handle ",
                      *named, " needs a session (or unary calls) of its own"));
   } else if (request.has_reset()) {
-    status = ResetHandle(*bound_handle, request.reset(), response->mutable_reset());
+    status = ResetHandle(caller, *bound_handle, request.reset(), response->mutable_reset());
   } else if (request.has_step()) {
-    status = StepHandle(*bound_handle, request.step(), response->mutable_step());
+    status = StepHandle(caller, *bound_handle, request.step(), response->mutable_step());
   } else if (request.has_vector_reset()) {
-    status =
-        VectorResetHandle(*bound_handle, request.vector_reset(), response->mutable_vector_reset());
+    status = VectorResetHandle(caller, *bound_handle, request.vector_reset(),
+                               response->mutable_vector_reset());
   } else if (request.has_vector_step()) {
-    status =
-        VectorStepHandle(*bound_handle, request.vector_step(), response->mutable_vector_step());
+    status = VectorStepHandle(caller, *bound_handle, request.vector_step(),
+                              response->mutable_vector_step());
   } else {
-    status = RenderHandle(*bound_handle, response->mutable_render());
+    status = RenderHandle(caller, *bound_handle, response->mutable_render());
   }
   if (!status.ok()) {
     response->Clear();

@@ -20,37 +20,52 @@ class EnvHandlers {
   // after the other on the calling thread). The registry's specs are listed once, here.
   EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool = nullptr);
 
-  absl::Status ListEnvs(const v1::ListEnvsRequest& request, v1::ListEnvsResponse* response) const;
-  absl::Status Make(const v1::MakeRequest& request, v1::MakeResponse* response);
-  absl::Status Reset(const v1::ResetRequest& request, v1::ResetResponse* response);
-  absl::Status Step(const v1::StepRequest& request, v1::StepResponse* response);
-  absl::Status Render(const v1::RenderRequest& request, v1::RenderResponse* response);
-  absl::Status Close(const v1::CloseRequest& request, v1::CloseResponse* response);
-  absl::Status GetTransitionModel(const v1::GetTransitionModelRequest& request,
+  // Every call names its `caller`, the identity the server's Authenticator gave it (empty
+  // without authentication): the environments it makes are its own, and the handle of one it
+  // does not own is refused with PERMISSION_DENIED.
+  absl::Status ListEnvs(const std::string& caller, const v1::ListEnvsRequest& request,
+                        v1::ListEnvsResponse* response) const;
+  absl::Status Make(const std::string& caller, const v1::MakeRequest& request,
+                    v1::MakeResponse* response);
+  absl::Status Reset(const std::string& caller, const v1::ResetRequest& request,
+                     v1::ResetResponse* response);
+  absl::Status Step(const std::string& caller, const v1::StepRequest& request,
+                    v1::StepResponse* response);
+  absl::Status Render(const std::string& caller, const v1::RenderRequest& request,
+                      v1::RenderResponse* response);
+  absl::Status Close(const std::string& caller, const v1::CloseRequest& request,
+                     v1::CloseResponse* response);
+  absl::Status GetTransitionModel(const std::string& caller,
+                                  const v1::GetTransitionModelRequest& request,
                                   v1::GetTransitionModelResponse* response);
-  absl::Status VectorReset(const v1::VectorResetRequest& request,
+  absl::Status VectorReset(const std::string& caller, const v1::VectorResetRequest& request,
                            v1::VectorResetResponse* response);
-  absl::Status VectorStep(const v1::VectorStepRequest& request, v1::VectorStepResponse* response);
+  absl::Status VectorStep(const std::string& caller, const v1::VectorStepRequest& request,
+                          v1::VectorStepResponse* response);
 
   // One request of a Session stream. `bound_handle` is the stream's handle, empty until its
   // first request names one. A refused request becomes response->error (and OK is returned:
   // the stream goes on); non-OK only when the stream cannot go on (its first request names no
   // handle).
-  absl::Status SessionRequest(const v1::SessionRequest& request, std::string* bound_handle,
-                              v1::SessionResponse* response);
+  absl::Status SessionRequest(const std::string& caller, const v1::SessionRequest& request,
+                              std::string* bound_handle, v1::SessionResponse* response);
 
  private:
-  absl::Status ResetHandle(const std::string& handle, const v1::ResetRequest& request,
-                           v1::ResetResponse* response);
-  absl::Status StepHandle(const std::string& handle, const v1::StepRequest& request,
-                          v1::StepResponse* response);
-  absl::Status RenderHandle(const std::string& handle, v1::RenderResponse* response);
-  absl::Status VectorResetHandle(const std::string& handle, const v1::VectorResetRequest& request,
+  absl::Status ResetHandle(const std::string& caller, const std::string& handle,
+                           const v1::ResetRequest& request, v1::ResetResponse* response);
+  absl::Status StepHandle(const std::string& caller, const std::string& handle,
+                          const v1::StepRequest& request, v1::StepResponse* response);
+  absl::Status RenderHandle(const std::string& caller, const std::string& handle,
+                            v1::RenderResponse* response);
+  absl::Status VectorResetHandle(const std::string& caller, const std::string& handle,
+                                 const v1::VectorResetRequest& request,
                                  v1::VectorResetResponse* response);
-  absl::Status VectorStepHandle(const std::string& handle, const v1::VectorStepRequest& request,
+  absl::Status VectorStepHandle(const std::string& caller, const std::string& handle,
+                                const v1::VectorStepRequest& request,
                                 v1::VectorStepResponse* response);
-  absl::Status MakeVector(const v1::MakeRequest& request, const envs::EnvSpec& spec,
-                          std::optional<int> max_episode_steps, v1::MakeResponse* response);
+  absl::Status MakeVector(const std::string& caller, const v1::MakeRequest& request,
+                          const envs::EnvSpec& spec, std::optional<int> max_episode_steps,
+                          v1::MakeResponse* response);
 
   const envs::Registry& registry_;
   SessionStore& sessions_;

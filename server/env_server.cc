@@ -2,6 +2,7 @@
 
 #include <functional>
 
+#include "common/status_macros.h"
 #include "glog/logging.h"
 #include "wire/convert.h"
 
@@ -10,14 +11,14 @@ namespace gymrpc::server {
 EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue)
     : io(std::move(queue)),
       end_idle_sessions([this] {
-        // A copy: ending a stream does not erase it at once, but nothing here should rely on it.
+        // Over a copy, so that the loop does not depend on when a stream leaves the set.
         const std::vector<SessionCall*> sessions(io.sessions().begin(), io.sessions().end());
         for (SessionCall* session : sessions) session->EndIfIdle(CallTracker::Unavailable());
       }),
       stop([this] { io.Stop(); }) {}
 
-EnvServer::EnvServer(EnvHandlers& handlers, int io_threads)
-    : handlers_(handlers), io_thread_count_(io_threads) {
+EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, int io_threads)
+    : handlers_(handlers), authenticator_(authenticator), io_thread_count_(io_threads) {
   CHECK_GE(io_threads, 1);
   using Service = v1::EnvService::AsyncService;
   AddEnvMethod(&Service::RequestListEnvs, &EnvHandlers::ListEnvs);
@@ -37,9 +38,8 @@ EnvServer::EnvServer(EnvHandlers& handlers, int io_threads)
             health_.RequestCheck(context, request, responder, queue, queue, tag);
           },
       .answer =
-          [this](const HealthService::Request& request, HealthService::Response* response) {
-            return health_.Answer(request, response);
-          }});
+          [this](const grpc::ServerContext&, const HealthService::Request& request,
+                 HealthService::Response* response) { return health_.Answer(request, response); }});
   await_first_calls_.push_back([this](IoQueue& io) { SessionCall::Await(io, session_services_); });
 }
 
@@ -57,9 +57,14 @@ void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Reques
             (service_.*await)(context, request, responder, queue, queue, tag);
           },
       .answer =
-          [this, handle](const Request& request, Response* response) {
+          [this, handle](const grpc::ServerContext& context, const Request& request,
+                         Response* response) {
             if (!tracker_.Begin()) return CallTracker::Unavailable();
-            const absl::Status status = std::invoke(handle, handlers_, request, response);
+            const absl::Status status = [&]() -> absl::Status {
+              ASSIGN_OR_RETURN(const std::string caller,
+                               authenticator_.Identify(context.client_metadata()));
+              return std::invoke(handle, handlers_, caller, request, response);
+            }();
             tracker_.End();
             return wire::ToGrpcStatus(status);
           }});

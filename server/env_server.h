@@ -6,6 +6,10 @@
 // thread is the fastest for one client; more serve many clients with slow steps in parallel,
 // at the price of hand-overs (gRPC's pollers then take each other's socket events).
 //
+// Every EnvService call, and the first request of a Session stream, is identified by the
+// Authenticator (UNAUTHENTICATED when it must carry a token and does not); health checks are
+// not, since probes carry no credentials.
+//
 // Draining (call_tracker.h): from StartDraining() on, the health service says NOT_SERVING, new
 // calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams are ended,
 // and the calls in flight finish; only then does Shutdown stop gRPC.
@@ -22,6 +26,7 @@
 #include <vector>
 
 #include "gymrpc/v1/env_service.grpc.pb.h"
+#include "server/authenticator.h"
 #include "server/call_tracker.h"
 #include "server/completion_event.h"
 #include "server/env_handlers.h"
@@ -34,8 +39,8 @@ namespace gymrpc::server {
 
 class EnvServer {
  public:
-  // `handlers` must outlive the server; `io_threads` >= 1.
-  EnvServer(EnvHandlers& handlers, int io_threads);
+  // `handlers` and `authenticator` must outlive the server; `io_threads` >= 1.
+  EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, int io_threads);
   // Shuts down if Shutdown was not called.
   ~EnvServer();
   EnvServer(const EnvServer&) = delete;
@@ -48,7 +53,8 @@ class EnvServer {
 
   // NOT_SERVING, new calls UNAVAILABLE and idle Session streams ended, from now on.
   void StartDraining();
-  // Waits until no call is in flight or `deadline` passes; true when none is.
+  // Waits until no call is in flight and no Session stream is open, or `deadline` passes; true
+  // when none is.
   bool WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
     return tracker_.WaitForCallsInFlight(deadline);
   }
@@ -79,10 +85,11 @@ class EnvServer {
   void AddUnaryMethod(UnaryMethod<Request, Response> method);
 
   EnvHandlers& handlers_;
+  const Authenticator& authenticator_;
   CallTracker tracker_;
   v1::EnvService::AsyncService service_;
   HealthService health_;
-  const SessionServices session_services_{service_, handlers_, tracker_};
+  const SessionServices session_services_{service_, handlers_, authenticator_, tracker_};
   // The methods' descriptions, which their calls point to, and what awaits each one's first call
   // on a queue.
   std::vector<std::shared_ptr<void>> methods_;

@@ -19,6 +19,7 @@
 #include "envs/toy_text/register_toy_text.h"
 #include "gflags/gflags.h"
 #include "glog/logging.h"
+#include "server/authenticator.h"
 #include "server/env_handlers.h"
 #include "server/env_server.h"
 #include "server/session_store.h"
@@ -37,6 +38,11 @@ DEFINE_int32(io_threads, 1,
              "Threads that receive and answer calls, each on a completion queue of its own. One "
              "answers a client fastest (no hand-over between threads); more answer many clients "
              "with slow steps (the elevator's) in parallel.");
+DEFINE_string(auth_token_file, "",
+              "A file of tokens, one per line ('#' starts a comment line): every call must then "
+              "carry `authorization: Bearer <token>` metadata with one of them, or it gets "
+              "UNAUTHENTICATED, and the environments a token makes are its own (another token "
+              "gets PERMISSION_DENIED). Empty: no authentication, everyone shares everything.");
 DEFINE_int32(idle_timeout_seconds, 600,
              "Close an environment after this many seconds without a call; 0 never does.");
 DEFINE_double(drain_seconds, 1.0,
@@ -47,6 +53,9 @@ DEFINE_int32(shutdown_grace_seconds, 10,
              "On SIGINT/SIGTERM, how long calls in flight may take before they are cancelled.");
 
 namespace {
+
+// How long the last statuses may take to go out once no call is in flight.
+constexpr std::chrono::milliseconds kLastStatusGrace(250);
 
 std::string HostPort(const std::string& host, int port) {
   const bool ipv6 = host.find(':') != std::string::npos;
@@ -109,7 +118,17 @@ int main(int argc, char** argv) {
           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   gymrpc::ThreadPool vector_pool(vector_threads);
   gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool);
-  gymrpc::server::EnvServer env_server(handlers, FLAGS_io_threads);
+  gymrpc::server::Authenticator authenticator;
+  if (!FLAGS_auth_token_file.empty()) {
+    absl::StatusOr<gymrpc::server::Authenticator> from_file =
+        gymrpc::server::Authenticator::FromTokenFile(FLAGS_auth_token_file);
+    if (!from_file.ok()) {
+      LOG(ERROR) << "--auth_token_file: " << from_file.status();
+      return EXIT_FAILURE;
+    }
+    authenticator = *std::move(from_file);
+  }
+  gymrpc::server::EnvServer env_server(handlers, authenticator, FLAGS_io_threads);
 
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -130,7 +149,8 @@ int main(int argc, char** argv) {
   std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
   LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
             << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds
-            << " --io_threads=" << FLAGS_io_threads << " --vector_threads=" << vector_threads;
+            << " --io_threads=" << FLAGS_io_threads << " --vector_threads=" << vector_threads
+            << (authenticator.enabled() ? "; calls need a token" : "; no authentication");
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
@@ -143,10 +163,13 @@ int main(int argc, char** argv) {
   if (!calls_done) {
     LOG(WARNING) << "calls still in flight after --shutdown_grace_seconds; cancelling them";
   }
-  // With no call left, nothing is lost by closing the connections at once; waiting would wait
-  // for idle clients to acknowledge gRPC's graceful GOAWAY, which a client with no call in
-  // flight reads only at its next backup poll (every 5 s).
-  env_server.Shutdown(calls_done ? std::chrono::system_clock::now() : deadline);
+  // With no call or stream left, nothing is lost by closing the connections soon: the grace
+  // lets the last statuses (a health Watch's) go out. Waiting longer would wait for idle
+  // clients to acknowledge gRPC's graceful GOAWAY, which a client with no call in flight reads
+  // only at its next backup poll (every 5 s).
+  env_server.Shutdown(calls_done
+                          ? std::min(deadline, std::chrono::system_clock::now() + kLastStatusGrace)
+                          : deadline);
   LOG(INFO) << "stopped";
   return EXIT_SUCCESS;
 }

@@ -15,7 +15,10 @@ SessionCall::SessionCall(IoQueue& io, const SessionServices& services)
 }
 
 SessionCall::~SessionCall() {
-  if (live_) io_.sessions().erase(this);
+  if (live_) {
+    io_.sessions().erase(this);
+    services_.tracker.StreamClosed();
+  }
   io_.CallEnds();
 }
 
@@ -28,12 +31,13 @@ void SessionCall::OnStarted(bool ok) {
   Await(io_, services_);
   live_ = true;
   io_.sessions().insert(this);
+  services_.tracker.StreamOpened();
   // A stream opened after draining started has nothing to wait for.
-  if (services_.tracker.draining()) {
-    Finish(CallTracker::Unavailable());
-  } else {
-    StartRead();
-  }
+  if (services_.tracker.draining()) return Finish(CallTracker::Unavailable());
+  absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_.client_metadata());
+  if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
+  caller_ = *std::move(caller);
+  StartRead();
 }
 
 void SessionCall::EndIfIdle(const grpc::Status& status) {
@@ -52,7 +56,8 @@ void SessionCall::OnRead(bool ok) {
   if (!ok) return Finish(grpc::Status::OK);
   if (!services_.tracker.Begin()) return Finish(CallTracker::Unavailable());
   response_.Clear();
-  const absl::Status status = services_.handlers.SessionRequest(request_, &handle_, &response_);
+  const absl::Status status =
+      services_.handlers.SessionRequest(caller_, request_, &handle_, &response_);
   if (!status.ok()) {
     services_.tracker.End();
     return Finish(wire::ToGrpcStatus(status));

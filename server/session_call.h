@@ -3,6 +3,9 @@
 // only then reads the next one, so the answers keep the order of the requests and one stream
 // never has two requests of its own in flight. All of it runs on the io thread of its queue.
 //
+// The client is identified when the stream opens (UNAUTHENTICATED ends it at once), and each
+// request acts for that identity.
+//
 // Draining: a stream is a long-lived call, so the server cannot wait for it to end. A request
 // being answered counts as a call in flight (CallTracker) and finishes; a stream that is idle
 // when draining starts, or that sends another request after it, ends with UNAVAILABLE.
@@ -14,6 +17,7 @@
 #include <string>
 
 #include "gymrpc/v1/env_service.grpc.pb.h"
+#include "server/authenticator.h"
 #include "server/call_tracker.h"
 #include "server/completion_event.h"
 #include "server/env_handlers.h"
@@ -25,6 +29,7 @@ namespace gymrpc::server {
 struct SessionServices {
   v1::EnvService::AsyncService& service;
   EnvHandlers& handlers;
+  const Authenticator& authenticator;
   CallTracker& tracker;
 };
 
@@ -58,6 +63,7 @@ class SessionCall {
   grpc::ServerAsyncReaderWriter<v1::SessionResponse, v1::SessionRequest> stream_;
   v1::SessionRequest request_;
   v1::SessionResponse response_;
+  std::string caller_;  // the Authenticator's identity of the client, when the stream opens
   std::string handle_;  // bound by the first request
   MemberEvent<SessionCall> started_{this, &SessionCall::OnStarted};
   MemberEvent<SessionCall> read_{this, &SessionCall::OnRead};

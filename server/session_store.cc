@@ -21,6 +21,13 @@ std::string Shorten(const std::string& handle) {
   return handle.size() <= kMax ? handle : absl::StrCat(handle.substr(0, kMax), "...");
 }
 
+absl::Status NotTheOwner(const std::string& handle) {
+  return absl::PermissionDeniedError(
+      absl::StrCat("environment ", Shorten(handle),
+                   " belongs to another client: only the client that made it (with its token) "
+                   "may use it"));
+}
+
 }  // namespace
 
 SessionStore::SessionStore(Options options) : options_(options) {
@@ -44,13 +51,19 @@ std::string SessionStore::NewHandle() {
   return handle;
 }
 
-absl::StatusOr<std::string> SessionStore::Add(std::string env_id, std::unique_ptr<envs::Env> env) {
-  return AddSession(std::make_shared<Session>(std::move(env_id), std::move(env)));
+absl::StatusOr<std::string> SessionStore::Add(std::string env_id, std::unique_ptr<envs::Env> env,
+                                              std::string owner) {
+  auto session = std::make_shared<Session>(std::move(env_id), std::move(env));
+  session->owner = std::move(owner);
+  return AddSession(std::move(session));
 }
 
 absl::StatusOr<std::string> SessionStore::Add(std::string env_id,
-                                              std::unique_ptr<envs::VectorEnv> env) {
-  return AddSession(std::make_shared<Session>(std::move(env_id), std::move(env)));
+                                              std::unique_ptr<envs::VectorEnv> env,
+                                              std::string owner) {
+  auto session = std::make_shared<Session>(std::move(env_id), std::move(env));
+  session->owner = std::move(owner);
+  return AddSession(std::move(session));
 }
 
 absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> session) {
@@ -68,12 +81,14 @@ absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> se
   return handle;
 }
 
-absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& handle) {
+absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& handle,
+                                                           const std::string& caller) {
   if (handle.empty()) {
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
   std::lock_guard lock(mu_);
   if (auto it = sessions_.find(handle); it != sessions_.end()) {
+    if (it->second.session->owner != caller) return NotTheOwner(handle);
     it->second.last_used = options_.now();
     return it->second.session;
   }
@@ -88,7 +103,7 @@ absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& ha
                                           "': use a handle that Make returned"));
 }
 
-absl::Status SessionStore::Remove(const std::string& handle) {
+absl::Status SessionStore::Remove(const std::string& handle, const std::string& caller) {
   std::shared_ptr<Session> removed;  // Destroyed outside the lock, after a call using it ends.
   {
     std::lock_guard lock(mu_);
@@ -101,6 +116,7 @@ absl::Status SessionStore::Remove(const std::string& handle) {
       return absl::NotFoundError(absl::StrCat("no environment has handle '", Shorten(handle),
                                               "': use a handle that Make returned"));
     }
+    if (it->second.session->owner != caller) return NotTheOwner(handle);
     removed = std::move(it->second.session);
     copies_ -= removed->copies();
     sessions_.erase(it);

@@ -34,6 +34,8 @@ struct Session {
   size_t copies() const { return vector_env ? static_cast<size_t>(vector_env->num_envs()) : 1; }
 
   const std::string env_id;
+  // The identity of the client that made it (authenticator.h); only that client may use it.
+  std::string owner;
   std::mutex mu;
   std::unique_ptr<envs::Env> env;
   std::unique_ptr<envs::VectorEnv> vector_env;
@@ -59,14 +61,20 @@ class SessionStore {
   SessionStore(const SessionStore&) = delete;
   SessionStore& operator=(const SessionStore&) = delete;
 
-  // Stores `env` and returns its new handle; ResourceExhausted when the store is full.
-  absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::Env> env);
-  absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::VectorEnv> env);
+  // Stores `env`, owned by `owner`, and returns its new handle; ResourceExhausted when the
+  // store is full.
+  absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::Env> env,
+                                  std::string owner = "");
+  absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::VectorEnv> env,
+                                  std::string owner = "");
   // The session of `handle`, marked as used now; NotFound for a handle never made, closed, or
-  // closed for being idle (the message says which, as far as the store remembers).
-  absl::StatusOr<std::shared_ptr<Session>> Get(const std::string& handle);
-  // Closes the environment of `handle` (a call using it at that moment finishes first).
-  absl::Status Remove(const std::string& handle);
+  // closed for being idle (the message says which, as far as the store remembers);
+  // PermissionDenied, marking nothing, when `caller` is not its owner.
+  absl::StatusOr<std::shared_ptr<Session>> Get(const std::string& handle,
+                                               const std::string& caller = "");
+  // Closes the environment of `handle` (a call using it at that moment finishes first); the
+  // same errors as Get.
+  absl::Status Remove(const std::string& handle, const std::string& caller = "");
 
   // Closes every environment idle for longer than the timeout; returns how many. The reaper
   // thread calls this.

@@ -25,8 +25,8 @@ struct UnaryMethod {
   std::function<void(grpc::ServerContext*, Request*, grpc::ServerAsyncResponseWriter<Response>*,
                      grpc::ServerCompletionQueue* queue, void* tag)>
       await;
-  // Fills the response; its status is the call's.
-  std::function<grpc::Status(const Request&, Response*)> answer;
+  // Fills the response; its status is the call's. The context has the client's metadata.
+  std::function<grpc::Status(const grpc::ServerContext&, const Request&, Response*)> answer;
 };
 
 template <typename Request, typename Response>
@@ -46,7 +46,7 @@ class UnaryCall final : public CompletionEvent {
     }
     Await(io_, method_);
     answered_ = true;
-    const grpc::Status status = method_.answer(*request_, response_);
+    const grpc::Status status = method_.answer(context_, *request_, response_);
     if (status.ok()) {
       responder_.Finish(*response_, status, tag());
     } else {

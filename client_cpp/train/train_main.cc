@@ -26,6 +26,7 @@
 #include "absl/strings/strip.h"
 #include "client_cpp/agents/make_agent.h"
 #include "client_cpp/agents/tuned_hyperparameters.h"
+#include "client_cpp/channel.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/remote_vector_env.h"
 #include "client_cpp/train/kwargs_flag.h"
@@ -40,6 +41,8 @@ constexpr char kUsage[] =
     "usage: gymrpc-train --env=ID --agent=NAME (--steps=N | --episodes=N) [flags] "
     "[--<hyperparameter>=VALUE ...]\n"
     "  --server=HOST:PORT      the gymrpc-server (127.0.0.1:50051)\n"
+    "  --auth_token_file=FILE  the token for a server started with --auth_token_file (the\n"
+    "                          file's first token)\n"
     "  --env_kwargs=K=V,...    the environment's kwargs, e.g. mode=residual,slip=[0.8,0.1,0.1,0]\n"
     "  --max_episode_steps=N   overrides the environment's time limit\n"
     "  --seed=N                seeds the agent and the training episodes (0)\n"
@@ -57,11 +60,23 @@ constexpr char kUsage[] =
 
 // The tool's own flags; the rest are the agent's.
 const std::set<std::string>& ToolFlags() {
-  static const auto* flags = new std::set<std::string>{
-      "server",  "env",   "env_kwargs", "max_episode_steps",   "agent",
-      "seed",    "steps", "episodes",   "eval_every",          "eval_episodes",
-      "out",     "load",  "progress",   "stop_at_eval_return", "tuned",
-      "num_envs"};
+  static const auto* flags = new std::set<std::string>{"server",
+                                                       "env",
+                                                       "env_kwargs",
+                                                       "max_episode_steps",
+                                                       "agent",
+                                                       "seed",
+                                                       "steps",
+                                                       "episodes",
+                                                       "eval_every",
+                                                       "eval_episodes",
+                                                       "out",
+                                                       "load",
+                                                       "progress",
+                                                       "stop_at_eval_return",
+                                                       "tuned",
+                                                       "num_envs",
+                                                       "auth_token_file"};
   return *flags;
 }
 
@@ -132,8 +147,11 @@ absl::Status Run(int argc, char** argv) {
 
   client::MakeOptions make_options;
   if (max_episode_steps > 0) make_options.max_episode_steps = static_cast<int>(max_episode_steps);
-  auto channel = grpc::CreateChannel(Get(flags, "server", "127.0.0.1:50051"),
-                                     grpc::InsecureChannelCredentials());
+  client::ChannelOptions channel_options;
+  if (const std::string token_file = Get(flags, "auth_token_file"); !token_file.empty()) {
+    ASSIGN_OR_RETURN(channel_options.auth_token, client::ReadTokenFile(token_file));
+  }
+  auto channel = client::MakeChannel(Get(flags, "server", "127.0.0.1:50051"), channel_options);
   ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> env,
                    client::RemoteEnv::Make(channel, env_id, kwargs, make_options));
   ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> eval_env,

@@ -10,6 +10,7 @@ PYTHONPATH (the generated stubs, which the Python agent inherits).
 """
 
 import itertools
+import os
 import pathlib
 import re
 import socket
@@ -120,6 +121,40 @@ class ExamplesTest(unittest.TestCase):
                     result = self.run_agent(agent, *flags)
                     self.assertEqual(result.returncode, 1, result.stdout)
                     self.assertIn(code, result.stderr)
+
+    def test_agents_pass_the_token_of_a_server_that_asks_for_one(self):
+        with tempfile.TemporaryDirectory() as directory:
+            token_file = os.path.join(directory, "tokens")
+            with open(token_file, "w") as tokens:
+                tokens.write("# the trainers' token\n"
+                             "interop-0123456789abcdef0123456789\n")
+            server = ServerProcess(path_from_env("GYMRPC_SERVER"),
+                                   [f"--auth_token_file={token_file}"])
+            try:
+                target = f"--target={server.target}"
+                with self.subTest("python, with the token"):
+                    result = self.run_agent(self.python_agent, target,
+                                            f"--seed={SEED}",
+                                            f"--token_file={token_file}")
+                    self.assertEqual(result.returncode, 0, result.stderr)
+                    self.assert_plays_taxi(result.stdout)
+                with self.subTest("python, without it"):
+                    result = self.run_agent(self.python_agent, target)
+                    self.assertEqual(result.returncode, 1, result.stdout)
+                    self.assertIn("UNAUTHENTICATED", result.stderr)
+                train = ["--env=GridWorld-v0", "--agent=q_learning",
+                         "--episodes=5", f"--server={server.target}",
+                         "--progress=off"]
+                with self.subTest("gymrpc-train, with the token"):
+                    result = self.run_agent(
+                        self.train, *train, f"--auth_token_file={token_file}")
+                    self.assertEqual(result.returncode, 0, result.stderr)
+                with self.subTest("gymrpc-train, without it"):
+                    result = self.run_agent(self.train, *train)
+                    self.assertNotEqual(result.returncode, 0, result.stdout)
+                    self.assertIn("UNAUTHENTICATED", result.stderr)
+            finally:
+                self.assertEqual(server.stop(), 0)
 
     def test_render_episode_writes_the_frames_it_receives(self):
         with tempfile.TemporaryDirectory() as out:

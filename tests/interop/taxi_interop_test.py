@@ -57,10 +57,10 @@ class ServerProcess:
 
     LISTENING_PREFIX = "gymrpc-server listening on "
 
-    def __init__(self, server_path):
+    def __init__(self, server_path, flags=()):
         # stderr (the server's log) is inherited, so CTest shows it on failure.
         self._process = subprocess.Popen(
-            [server_path, "--host=127.0.0.1", "--port=0"],
+            [server_path, "--host=127.0.0.1", "--port=0", *flags],
             stdout=subprocess.PIPE)
         try:
             self.target = self._read_target()

@@ -71,6 +71,20 @@ TEST(SessionStoreTest, UnknownEmptyAndClosedHandlesAreTold) {
   EXPECT_LT(store.Get(huge).status().message().size(), 200u);
 }
 
+TEST(SessionStoreTest, OnlyTheOwnerUsesOrClosesASession) {
+  SessionStore store({});
+  const std::string handle = *store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1");
+  for (const std::string& other : {std::string("token 2"), std::string()}) {
+    absl::StatusOr<std::shared_ptr<Session>> denied = store.Get(handle, other);
+    EXPECT_EQ(denied.status().code(), absl::StatusCode::kPermissionDenied) << other;
+    EXPECT_THAT(std::string(denied.status().message()), HasSubstr("belongs to another client"));
+    EXPECT_EQ(store.Remove(handle, other).code(), absl::StatusCode::kPermissionDenied);
+  }
+  EXPECT_EQ(store.size(), 1u);
+  ASSERT_TRUE(store.Get(handle, "token 1").ok());
+  EXPECT_TRUE(store.Remove(handle, "token 1").ok());
+}
+
 TEST(SessionStoreTest, IdleSessionsCloseAfterTheTimeoutAndNotBefore) {
   auto now = std::make_shared<SessionStore::Clock::time_point>();
   // An hour of timeout: the reaper thread does not fire during the test; CloseIdle is called

@@ -1,0 +1,80 @@
+#include "server/authenticator.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+
+namespace gymrpc::server {
+namespace {
+
+constexpr absl::string_view kBearer = "Bearer ";
+
+// Whether `a` equals `b`, in a time that depends on their lengths only, so that timing the
+// refusals cannot find a token character by character.
+bool ConstantTimeEquals(absl::string_view a, absl::string_view b) {
+  unsigned char difference = a.size() == b.size() ? 0 : 1;
+  for (size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const unsigned char x = i < a.size() ? a[i] : 0;
+    const unsigned char y = i < b.size() ? b[i] : 0;
+    difference |= x ^ y;
+  }
+  return difference == 0;
+}
+
+}  // namespace
+
+absl::StatusOr<Authenticator> Authenticator::FromTokenFile(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) {
+    return absl::NotFoundError(absl::StrCat("cannot read the token file ", path));
+  }
+  std::vector<std::string> tokens;
+  std::string line;
+  for (int number = 1; std::getline(file, line); ++number) {
+    const absl::string_view token = absl::StripAsciiWhitespace(line);
+    if (token.empty() || absl::StartsWith(token, "#")) continue;
+    if (token.size() < kMinTokenLength) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "the token on line ", number, " of ", path, " is shorter than ", kMinTokenLength,
+          " characters; use a long random one, e.g. from "
+          "`openssl rand -hex 32`"));
+    }
+    tokens.emplace_back(token);
+  }
+  if (tokens.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the token file ", path, " has no token: put one per line"));
+  }
+  return Authenticator(std::move(tokens));
+}
+
+absl::StatusOr<std::string> Authenticator::Identify(
+    const std::multimap<grpc::string_ref, grpc::string_ref>& metadata) const {
+  if (!enabled()) return std::string();
+  const auto it = metadata.find("authorization");
+  if (it == metadata.end()) {
+    return absl::UnauthenticatedError(
+        "this server needs a token: send `authorization: Bearer <token>` metadata with a token "
+        "from its --auth_token_file");
+  }
+  const absl::string_view value(it->second.data(), it->second.size());
+  if (!absl::StartsWith(value, kBearer)) {
+    return absl::UnauthenticatedError("the authorization metadata must read `Bearer <token>`");
+  }
+  const absl::string_view token = value.substr(kBearer.size());
+  // Every token is compared, whichever matches, for the same reason.
+  size_t match = 0;
+  for (size_t i = 0; i < tokens_.size(); ++i) {
+    if (ConstantTimeEquals(token, tokens_[i])) match = i + 1;
+  }
+  if (match == 0) {
+    return absl::UnauthenticatedError(
+        "the bearer token is not one of this server's (--auth_token_file)");
+  }
+  return absl::StrCat("token ", match);
+}
+
+}  // namespace gymrpc::server
