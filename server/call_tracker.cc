@@ -23,6 +23,14 @@ bool CallTracker::Begin() {
 
 void CallTracker::End() { --calls_in_flight_; }
 
+bool CallTracker::StreamOpened() {
+  if (++open_streams_ > max_streams_) {
+    --open_streams_;
+    return false;
+  }
+  return true;
+}
+
 bool CallTracker::WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {
   while (calls_in_flight_ > 0 || open_streams_ > 0) {
     if (std::chrono::system_clock::now() >= deadline) return false;

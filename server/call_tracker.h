@@ -25,10 +25,15 @@ class CallTracker {
   // Refuses new calls from now on.
   void StartDraining() { draining_ = true; }
   bool draining() const { return draining_; }
-  // A Session stream opened, or ended (its final status sent). Streams count as in flight:
-  // from the drain on, each one ends within its current request.
-  void StreamOpened() { ++open_streams_; }
+  // At most `max_streams` Session streams open at once.
+  explicit CallTracker(int max_streams = 1024) : max_streams_(max_streams) {}
+
+  // Counts a Session stream in; false, counting nothing, when max_streams are open. Streams
+  // count as in flight: from the drain on, each one ends within its current request.
+  bool StreamOpened();
+  // Counts a stream that StreamOpened let in out (its final status sent).
   void StreamClosed() { --open_streams_; }
+  int max_streams() const { return max_streams_; }
 
   // Waits until no call is in flight and no stream is open, or `deadline` passes; true when
   // none is.
@@ -38,6 +43,7 @@ class CallTracker {
   std::atomic<bool> draining_ = false;
   std::atomic<int> calls_in_flight_ = 0;
   std::atomic<int> open_streams_ = 0;
+  const int max_streams_;
 };
 
 }  // namespace gymrpc::server

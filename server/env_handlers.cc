@@ -96,8 +96,9 @@ absl::StatusOr<AutoresetMode> AutoresetModeFromProto(v1::AutoresetMode mode) {
 
 }  // namespace
 
-EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool)
-    : registry_(registry), sessions_(sessions), pool_(pool) {
+EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool,
+                         int max_vector_copies)
+    : registry_(registry), sessions_(sessions), pool_(pool), max_vector_copies_(max_vector_copies) {
   for (const envs::EnvSpec* spec : registry_.List()) {
     // The spaces of an id depend on its kwargs; the listing shows those of the defaults.
     absl::StatusOr<std::unique_ptr<envs::Env>> env = registry_.Make(spec->id);
@@ -159,6 +160,12 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
                      num_envs));
   }
   // Refused before the copies are made, not after.
+  if (num_envs > max_vector_copies_) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("num_envs ", num_envs, " exceeds the server's maximum of ", max_vector_copies_,
+                     " copies per vector environment (--max_vector_copies); make several "
+                     "vector environments, or ask for fewer copies"));
+  }
   if (static_cast<size_t>(num_envs) > sessions_.max_sessions()) {
     return absl::ResourceExhaustedError(
         absl::StrCat("num_envs ", num_envs, " exceeds the server's maximum of ",

@@ -17,8 +17,10 @@ namespace gymrpc::server {
 class EnvHandlers {
  public:
   // All must outlive the handlers; `pool` steps the copies of vector environments (null: one
-  // after the other on the calling thread). The registry's specs are listed once, here.
-  EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool = nullptr);
+  // after the other on the calling thread), of which a vector environment has at most
+  // `max_vector_copies`. The registry's specs are listed once, here.
+  EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool = nullptr,
+              int max_vector_copies = 1024);
 
   // Every call names its `caller`, the identity the server's Authenticator gave it (empty
   // without authentication): the environments it makes are its own, and the handle of one it
@@ -70,6 +72,7 @@ class EnvHandlers {
   const envs::Registry& registry_;
   SessionStore& sessions_;
   ThreadPool* pool_;
+  const int max_vector_copies_;
   v1::ListEnvsResponse listing_;
 };
 

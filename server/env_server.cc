@@ -17,9 +17,12 @@ EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue
       }),
       stop([this] { io.Stop(); }) {}
 
-EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, int io_threads)
-    : handlers_(handlers), authenticator_(authenticator), io_thread_count_(io_threads) {
-  CHECK_GE(io_threads, 1);
+EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, Options options)
+    : handlers_(handlers),
+      authenticator_(authenticator),
+      tracker_(options.max_streams),
+      options_(options) {
+  CHECK_GE(options_.io_threads, 1);
   using Service = v1::EnvService::AsyncService;
   AddEnvMethod(&Service::RequestListEnvs, &EnvHandlers::ListEnvs);
   AddEnvMethod(&Service::RequestMake, &EnvHandlers::Make);
@@ -85,7 +88,7 @@ EnvServer::~EnvServer() {
 void EnvServer::AddTo(grpc::ServerBuilder& builder) {
   builder.RegisterService(&service_);
   builder.RegisterService(&health_);
-  for (int i = 0; i < io_thread_count_; ++i) {
+  for (int i = 0; i < options_.io_threads; ++i) {
     io_threads_.push_back(std::make_unique<IoThread>(builder.AddCompletionQueue()));
   }
 }

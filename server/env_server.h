@@ -39,8 +39,15 @@ namespace gymrpc::server {
 
 class EnvServer {
  public:
-  // `handlers` and `authenticator` must outlive the server; `io_threads` >= 1.
-  EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, int io_threads);
+  struct Options {
+    // Threads that receive and answer calls, each with its own completion queue; >= 1.
+    int io_threads = 1;
+    // Session streams open at once; a stream beyond them ends with RESOURCE_EXHAUSTED.
+    int max_streams = 1024;
+  };
+
+  // `handlers` and `authenticator` must outlive the server.
+  EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, Options options);
   // Shuts down if Shutdown was not called.
   ~EnvServer();
   EnvServer(const EnvServer&) = delete;
@@ -95,7 +102,7 @@ class EnvServer {
   std::vector<std::shared_ptr<void>> methods_;
   std::vector<std::function<void(IoQueue&)>> await_first_calls_;
   std::vector<std::unique_ptr<IoThread>> io_threads_;
-  const int io_thread_count_;
+  const Options options_;
   grpc::Server* server_ = nullptr;
 };
 

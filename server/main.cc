@@ -31,6 +31,18 @@ DEFINE_int32(port, 50051, "Port to listen on; 0 lets the kernel pick a free one.
 DEFINE_int32(max_envs, 1024,
              "Maximum number of live environments, a vector environment counting its copies; "
              "Make beyond it fails.");
+DEFINE_int32(max_envs_per_client, 0,
+             "Maximum number of live environments one client identity (one --auth_token_file "
+             "token) may hold, counted like --max_envs; 0: only --max_envs applies. Without "
+             "tokens every client is the same one.");
+DEFINE_int32(max_vector_copies, 1024,
+             "Maximum number of copies of one vector environment (Make's num_envs).");
+DEFINE_int32(max_streams, 1024,
+             "Maximum number of Session streams open at once; a stream beyond them ends with "
+             "RESOURCE_EXHAUSTED.");
+DEFINE_int32(max_message_bytes, 4 << 20,
+             "Largest request message the server reads; a larger one is refused with "
+             "RESOURCE_EXHAUSTED.");
 DEFINE_int32(vector_threads, 0,
              "Threads that step the copies of vector environments, the calling gRPC thread "
              "included, shared by all of them; 0 means one per core.");
@@ -72,6 +84,10 @@ bool ValidFlags() {
   };
   check(FLAGS_port >= 0 && FLAGS_port <= 65535, "--port must be in [0, 65535]");
   check(FLAGS_max_envs > 0, "--max_envs must be positive");
+  check(FLAGS_max_envs_per_client >= 0, "--max_envs_per_client must be >= 0");
+  check(FLAGS_max_vector_copies > 0, "--max_vector_copies must be positive");
+  check(FLAGS_max_streams >= 0, "--max_streams must be >= 0");
+  check(FLAGS_max_message_bytes > 0, "--max_message_bytes must be positive");
   check(FLAGS_io_threads >= 1, "--io_threads must be >= 1");
   check(FLAGS_vector_threads >= 0, "--vector_threads must be >= 0");
   check(FLAGS_idle_timeout_seconds >= 0, "--idle_timeout_seconds must be >= 0");
@@ -111,13 +127,14 @@ int main(int argc, char** argv) {
   }
   gymrpc::server::SessionStore sessions(
       {.max_sessions = static_cast<size_t>(FLAGS_max_envs),
+       .max_sessions_per_owner = static_cast<size_t>(FLAGS_max_envs_per_client),
        .idle_timeout = std::chrono::seconds(FLAGS_idle_timeout_seconds)});
   const int vector_threads =
       FLAGS_vector_threads > 0
           ? FLAGS_vector_threads
           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   gymrpc::ThreadPool vector_pool(vector_threads);
-  gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool);
+  gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool, FLAGS_max_vector_copies);
   gymrpc::server::Authenticator authenticator;
   if (!FLAGS_auth_token_file.empty()) {
     absl::StatusOr<gymrpc::server::Authenticator> from_file =
@@ -128,7 +145,8 @@ int main(int argc, char** argv) {
     }
     authenticator = *std::move(from_file);
   }
-  gymrpc::server::EnvServer env_server(handlers, authenticator, FLAGS_io_threads);
+  gymrpc::server::EnvServer env_server(
+      handlers, authenticator, {.io_threads = FLAGS_io_threads, .max_streams = FLAGS_max_streams});
 
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -138,6 +156,7 @@ int main(int argc, char** argv) {
   int port = 0;
   builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), grpc::InsecureServerCredentials(),
                            &port);
+  builder.SetMaxReceiveMessageSize(FLAGS_max_message_bytes);
   env_server.AddTo(builder);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {

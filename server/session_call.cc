@@ -1,5 +1,6 @@
 #include "server/session_call.h"
 
+#include "absl/strings/str_cat.h"
 #include "wire/convert.h"
 
 namespace gymrpc::server {
@@ -29,11 +30,17 @@ void SessionCall::OnStarted(bool ok) {
     return;
   }
   Await(io_, services_);
-  live_ = true;
-  io_.sessions().insert(this);
-  services_.tracker.StreamOpened();
   // A stream opened after draining started has nothing to wait for.
   if (services_.tracker.draining()) return Finish(CallTracker::Unavailable());
+  if (!services_.tracker.StreamOpened()) {
+    return Finish(grpc::Status(
+        grpc::StatusCode::RESOURCE_EXHAUSTED,
+        absl::StrCat("the server has its maximum of ", services_.tracker.max_streams(),
+                     " Session streams open (--max_streams); end streams you no longer use, or "
+                     "use unary calls")));
+  }
+  live_ = true;
+  io_.sessions().insert(this);
   absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_.client_metadata());
   if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
   caller_ = *std::move(caller);

@@ -76,9 +76,25 @@ absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> se
         " live environments (--max_envs; a vector environment counts its copies): it holds ",
         copies_, " and this Make asks for ", wanted, "; Close environments you no longer use"));
   }
+  const auto owned = copies_by_owner_.find(session->owner);
+  const size_t held = owned == copies_by_owner_.end() ? 0 : owned->second;
+  if (options_.max_sessions_per_owner > 0 && held + wanted > options_.max_sessions_per_owner) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("this client would exceed its maximum of ", options_.max_sessions_per_owner,
+                     " live environments (--max_envs_per_client): it holds ", held,
+                     " and this Make asks for ", wanted, "; Close environments you no longer use"));
+  }
+  copies_by_owner_[session->owner] = held + wanted;
   copies_ += wanted;
   sessions_.emplace(handle, Entry{std::move(session), options_.now()});
   return handle;
+}
+
+void SessionStore::Uncount(const Session& session) {
+  copies_ -= session.copies();
+  auto owned = copies_by_owner_.find(session.owner);
+  owned->second -= session.copies();
+  if (owned->second == 0) copies_by_owner_.erase(owned);
 }
 
 absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& handle,
@@ -118,7 +134,7 @@ absl::Status SessionStore::Remove(const std::string& handle, const std::string& 
     }
     if (it->second.session->owner != caller) return NotTheOwner(handle);
     removed = std::move(it->second.session);
-    copies_ -= removed->copies();
+    Uncount(*removed);
     sessions_.erase(it);
     Remember(handle, /*idle=*/false);
   }
@@ -144,7 +160,7 @@ size_t SessionStore::CloseIdle() {
     for (auto it = sessions_.begin(); it != sessions_.end();) {
       if (now - it->second.last_used > options_.idle_timeout) {
         LOG(INFO) << "closing idle environment " << it->second.session->env_id << " " << it->first;
-        copies_ -= it->second.session->copies();
+        Uncount(*it->second.session);
         idle.push_back(std::move(it->second.session));
         Remember(it->first, /*idle=*/true);
         it = sessions_.erase(it);

@@ -49,6 +49,9 @@ class SessionStore {
     // Live environments at most, a vector environment counting its copies; Add beyond it is
     // refused.
     size_t max_sessions = 1024;
+    // The same limit per owner (per client identity); zero: only the total applies. Without
+    // authentication every client is the same owner.
+    size_t max_sessions_per_owner = 0;
     // An environment that no call has touched for this long is closed. Zero: never.
     std::chrono::milliseconds idle_timeout{0};
     // The clock that marks use; tests replace it.
@@ -93,6 +96,8 @@ class SessionStore {
 
   std::string NewHandle();
   absl::StatusOr<std::string> AddSession(std::shared_ptr<Session> session);
+  // Takes `session` out of the counts. Needs mu_.
+  void Uncount(const Session& session);
   // Keeps `handle` among the recently closed ones. Needs mu_.
   void Remember(const std::string& handle, bool idle);
   void ReaperLoop();
@@ -101,6 +106,7 @@ class SessionStore {
   mutable std::mutex mu_;
   std::unordered_map<std::string, Entry> sessions_;
   size_t copies_ = 0;  // the sum of sessions_' copies()
+  std::unordered_map<std::string, size_t> copies_by_owner_;
   // Recently closed handles (bounded), so a late call gets "closed" rather than "unknown".
   std::deque<std::string> closed_order_;
   std::unordered_map<std::string, bool> closed_;  // handle -> closed for being idle

@@ -11,6 +11,8 @@ gymrpc_add_test(NAME remote_env_test SOURCES remote_env_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME auth_test SOURCES auth_test.cc
                 LIBS gymrpc_client gymrpc_server_process grpc_service_protos)
+gymrpc_add_test(NAME server_limits_test SOURCES server_limits_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME concurrent_clients_test SOURCES concurrent_clients_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME remote_vector_env_test SOURCES remote_vector_env_test.cc

@@ -53,6 +53,21 @@ TEST(SessionStoreTest, TheLimitIsResourceExhaustedAndFreedByRemove) {
   EXPECT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>()).ok());
 }
 
+TEST(SessionStoreTest, EachOwnerHasItsOwnLimitWithinTheTotal) {
+  SessionStore store({.max_sessions = 5, .max_sessions_per_owner = 2});
+  const std::string a1 = *store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1");
+  ASSERT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1").ok());
+  absl::StatusOr<std::string> third =
+      store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1");
+  EXPECT_EQ(third.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(third.status().message()), HasSubstr("--max_envs_per_client"));
+  // Another owner is not held back by the first one's.
+  EXPECT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 2").ok());
+  ASSERT_TRUE(store.Remove(a1, "token 1").ok());
+  EXPECT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1").ok());
+  EXPECT_EQ(store.size(), 3u);
+}
+
 TEST(SessionStoreTest, UnknownEmptyAndClosedHandlesAreTold) {
   SessionStore store({});
   EXPECT_EQ(store.Get("").status().code(), absl::StatusCode::kInvalidArgument);
