@@ -13,6 +13,13 @@ gymrpc_add_test(NAME auth_test SOURCES auth_test.cc
                 LIBS gymrpc_client gymrpc_server_process grpc_service_protos)
 gymrpc_add_test(NAME server_limits_test SOURCES server_limits_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
+gymrpc_add_test(NAME client_faults_test SOURCES client_faults_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
+target_compile_definitions(client_faults_test
+                           PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
+add_dependencies(client_faults_test gymrpc-train)
+gymrpc_add_test(NAME server_memory_test SOURCES server_memory_test.cc
+                LIBS gymrpc_client gymrpc_server_process gymrpc_bench_support)
 gymrpc_add_test(NAME concurrent_clients_test SOURCES concurrent_clients_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME remote_vector_env_test SOURCES remote_vector_env_test.cc

@@ -1,6 +1,7 @@
-// Many clients at once, with one io thread and with several: each client's environments give
-// exactly the trajectories that the same environment gives in-process, whatever the others do
-// at the same time, over unary calls and Session streams alike.
+// The load test: 32 clients at once, each with a channel of its own and three environments,
+// with one io thread and with two. Every environment gives exactly the trajectory that the same
+// environment gives in-process, whatever the others do at the same time, over unary calls and
+// Session streams alike: no step lost, none repeated, none crossed with another client's.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -19,8 +20,11 @@
 namespace gymrpc::client {
 namespace {
 
-constexpr int kClients = 8;
+constexpr int kClients = 32;
 constexpr int kSteps = 300;
+// Each client's environments: discrete and physics.
+constexpr const char* kEnvIds[] = {"Taxi-v3", "CartPole-v1", "GridWorld-v0"};
+constexpr int kEnvsPerClient = 3;
 
 // What one client saw, step by step: observations and rewards, flattened.
 struct Trajectory {
@@ -61,8 +65,10 @@ Trajectory Play(AnyEnv& env, uint64_t seed) {
   return trajectory;
 }
 
-// The environment each client plays: discrete and physics, one after the other.
-std::string EnvOf(int client) { return client % 2 == 0 ? "Taxi-v3" : "CartPole-v1"; }
+// The seed of client c's environment e, different for every environment of the test.
+uint64_t SeedOf(int client, int env) {
+  return static_cast<uint64_t>(client * kEnvsPerClient + env);
+}
 
 class ConcurrentClientsTest : public ::testing::TestWithParam<int> {};
 
@@ -70,19 +76,26 @@ TEST_P(ConcurrentClientsTest, EveryClientGetsItsOwnTrajectories) {
   absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
       testing::ServerProcess::Start({absl::StrCat("--io_threads=", GetParam())});
   ASSERT_TRUE(server.ok()) << server.status();
-  std::vector<Trajectory> remote(kClients);
+  std::vector<std::vector<Trajectory>> remote(kClients, std::vector<Trajectory>(kEnvsPerClient));
   std::vector<std::thread> clients;
   for (int client = 0; client < kClients; ++client) {
     clients.emplace_back([&, client] {
-      // A channel each, as separate trainer processes would have; half of them stream.
+      // A channel each, as separate trainer processes would have, and all three environments
+      // alive at once; every other one streams.
       auto channel = grpc::CreateChannel((*server)->target(), grpc::InsecureChannelCredentials());
-      absl::StatusOr<std::unique_ptr<RemoteEnv>> env =
-          RemoteEnv::Make(channel, EnvOf(client), {}, {.streaming = client % 4 < 2});
-      if (!env.ok()) {
-        remote[client].error = env.status().ToString();
-        return;
+      std::vector<std::unique_ptr<RemoteEnv>> envs;
+      for (int e = 0; e < kEnvsPerClient; ++e) {
+        absl::StatusOr<std::unique_ptr<RemoteEnv>> env =
+            RemoteEnv::Make(channel, kEnvIds[e], {}, {.streaming = (client + e) % 2 == 0});
+        if (!env.ok()) {
+          remote[client][e].error = env.status().ToString();
+          return;
+        }
+        envs.push_back(*std::move(env));
       }
-      remote[client] = Play(**env, /*seed=*/client);
+      for (int e = 0; e < kEnvsPerClient; ++e) {
+        remote[client][e] = Play(*envs[e], SeedOf(client, e));
+      }
     });
   }
   for (std::thread& client : clients) client.join();
@@ -91,13 +104,15 @@ TEST_P(ConcurrentClientsTest, EveryClientGetsItsOwnTrajectories) {
   ASSERT_TRUE(envs::RegisterToyTextEnvs(registry).ok());
   ASSERT_TRUE(envs::RegisterPhysicsEnvs(registry).ok());
   for (int client = 0; client < kClients; ++client) {
-    SCOPED_TRACE(absl::StrCat("client ", client, " on ", EnvOf(client)));
-    ASSERT_EQ(remote[client].error, "");
-    std::unique_ptr<envs::Env> local = *registry.Make(EnvOf(client));
-    const Trajectory expected = Play(*local, /*seed=*/client);
-    ASSERT_EQ(expected.error, "");
-    EXPECT_EQ(remote[client].observations, expected.observations);
-    EXPECT_EQ(remote[client].rewards, expected.rewards);
+    for (int e = 0; e < kEnvsPerClient; ++e) {
+      SCOPED_TRACE(absl::StrCat("client ", client, " on ", kEnvIds[e]));
+      ASSERT_EQ(remote[client][e].error, "");
+      std::unique_ptr<envs::Env> local = *registry.Make(kEnvIds[e]);
+      const Trajectory expected = Play(*local, SeedOf(client, e));
+      ASSERT_EQ(expected.error, "");
+      EXPECT_EQ(remote[client][e].observations, expected.observations);
+      EXPECT_EQ(remote[client][e].rewards, expected.rewards);
+    }
   }
   EXPECT_EQ((*server)->Stop(), 0);
 }
