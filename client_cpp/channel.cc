@@ -3,6 +3,7 @@
 #include <grpcpp/support/client_interceptor.h>
 
 #include <fstream>
+#include <iterator>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -15,7 +16,7 @@ namespace {
 namespace experimental = grpc::experimental;
 
 // Adds the authorization header to a call's initial metadata. gRPC refuses call credentials on
-// a channel without TLS, which is why this is an interceptor.
+// a channel without TLS, which is why this is an interceptor (the same with TLS and without).
 class BearerTokenInterceptor final : public experimental::Interceptor {
  public:
   explicit BearerTokenInterceptor(const std::string& header) : header_(header) {}
@@ -48,14 +49,23 @@ class BearerTokenFactory final : public experimental::ClientInterceptorFactoryIn
 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
                                            const ChannelOptions& options) {
-  if (options.auth_token.empty()) {
-    return grpc::CreateChannel(target, grpc::InsecureChannelCredentials());
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (!options.tls_root_certs.empty()) {
+    credentials = grpc::SslCredentials({.pem_root_certs = options.tls_root_certs,
+                                        .pem_private_key = options.tls_client_key,
+                                        .pem_cert_chain = options.tls_client_cert});
   }
+  if (options.auth_token.empty()) return grpc::CreateChannel(target, credentials);
   std::vector<std::unique_ptr<experimental::ClientInterceptorFactoryInterface>> interceptors;
   interceptors.push_back(std::make_unique<BearerTokenFactory>(options.auth_token));
   return experimental::CreateCustomChannelWithInterceptors(
-      target, grpc::InsecureChannelCredentials(), grpc::ChannelArguments(),
-      std::move(interceptors));
+      target, credentials, grpc::ChannelArguments(), std::move(interceptors));
+}
+
+absl::StatusOr<std::string> ReadPemFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return absl::NotFoundError(absl::StrCat("cannot read ", path));
+  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
 }
 
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {

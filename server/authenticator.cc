@@ -51,9 +51,26 @@ absl::StatusOr<Authenticator> Authenticator::FromTokenFile(const std::string& pa
   return Authenticator(std::move(tokens));
 }
 
+absl::StatusOr<std::string> Authenticator::Identify(const grpc::ServerContext& context) const {
+  std::string certificate_name;
+  if (!enabled()) {
+    // The name gRPC verified: the certificate's subject alternative name, or its common name.
+    const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
+    if (auth != nullptr && auth->IsPeerAuthenticated()) {
+      const std::vector<grpc::string_ref> names = auth->GetPeerIdentity();
+      if (!names.empty()) certificate_name.assign(names.front().data(), names.front().size());
+    }
+  }
+  return Identify(context.client_metadata(), certificate_name);
+}
+
 absl::StatusOr<std::string> Authenticator::Identify(
-    const std::multimap<grpc::string_ref, grpc::string_ref>& metadata) const {
-  if (!enabled()) return std::string();
+    const std::multimap<grpc::string_ref, grpc::string_ref>& metadata,
+    const std::string& certificate_name) const {
+  if (!enabled()) {
+    return certificate_name.empty() ? std::string()
+                                    : absl::StrCat("certificate ", certificate_name);
+  }
   const auto it = metadata.find("authorization");
   if (it == metadata.end()) {
     return absl::UnauthenticatedError(

@@ -1,9 +1,10 @@
-// Authenticator: who a call comes from. Without a token file every caller is the same
-// anonymous client (identity ""); with one (--auth_token_file), a call must carry
-// `authorization: Bearer <token>` metadata naming one of the file's tokens, or it is refused
-// with UNAUTHENTICATED. The identity is the token's place in the file ("token 2"), never the
-// token itself, so it can be logged; the environments a call makes belong to its identity
-// (session_store.h).
+// Authenticator: who a call comes from. With a token file (--auth_token_file), a call must
+// carry `authorization: Bearer <token>` metadata naming one of the file's tokens, or it is
+// refused with UNAUTHENTICATED, and its identity is the token's place in the file ("token 2"),
+// never the token itself, so it can be logged. Without one, a client that presented a TLS
+// certificate (mutual TLS, --tls_client_ca_file) is that certificate's name ("certificate
+// alice"), and any other caller the same anonymous client (""). The environments a call makes
+// belong to its identity (session_store.h).
 #ifndef GYMRPC_SERVER_AUTHENTICATOR_H_
 #define GYMRPC_SERVER_AUTHENTICATOR_H_
 
@@ -31,10 +32,14 @@ class Authenticator {
 
   bool enabled() const { return !tokens_.empty(); }
 
-  // The identity of the caller whose metadata this is; UNAUTHENTICATED for a missing, malformed
-  // or unknown token.
+  // The identity of the call's client; UNAUTHENTICATED for a missing, malformed or unknown
+  // token.
+  absl::StatusOr<std::string> Identify(const grpc::ServerContext& context) const;
+  // The same from the call's metadata and the name on its client certificate (empty without
+  // one).
   absl::StatusOr<std::string> Identify(
-      const std::multimap<grpc::string_ref, grpc::string_ref>& metadata) const;
+      const std::multimap<grpc::string_ref, grpc::string_ref>& metadata,
+      const std::string& certificate_name = "") const;
 
  private:
   explicit Authenticator(std::vector<std::string> tokens) : tokens_(std::move(tokens)) {}

@@ -8,8 +8,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -55,6 +59,14 @@ DEFINE_string(auth_token_file, "",
               "carry `authorization: Bearer <token>` metadata with one of them, or it gets "
               "UNAUTHENTICATED, and the environments a token makes are its own (another token "
               "gets PERMISSION_DENIED). Empty: no authentication, everyone shares everything.");
+DEFINE_string(tls_cert_file, "",
+              "PEM certificate (chain) of the server: with --tls_key_file, the server speaks TLS "
+              "only. Empty: plaintext.");
+DEFINE_string(tls_key_file, "", "PEM private key of --tls_cert_file.");
+DEFINE_string(tls_client_ca_file, "",
+              "PEM certificates of the CAs whose client certificates the server accepts: "
+              "clients must then present one (mutual TLS), and without --auth_token_file a "
+              "client's identity is its certificate's name.");
 DEFINE_int32(idle_timeout_seconds, 600,
              "Close an environment after this many seconds without a call; 0 never does.");
 DEFINE_double(drain_seconds, 1.0,
@@ -74,6 +86,35 @@ std::string HostPort(const std::string& host, int port) {
   return ipv6 ? absl::StrCat("[", host, "]:", port) : absl::StrCat(host, ":", port);
 }
 
+// The whole of `path`, or nothing (with a logged error) when it cannot be read.
+std::optional<std::string> ReadFile(const std::string& path, const char* flag) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    LOG(ERROR) << flag << ": cannot read " << path;
+    return std::nullopt;
+  }
+  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+}
+
+// Plaintext, or TLS (mutual with a client CA) from the --tls_* flags; null when a file cannot
+// be read.
+std::shared_ptr<grpc::ServerCredentials> ServerCredentials() {
+  if (FLAGS_tls_cert_file.empty()) return grpc::InsecureServerCredentials();
+  const std::optional<std::string> cert = ReadFile(FLAGS_tls_cert_file, "--tls_cert_file");
+  const std::optional<std::string> key = ReadFile(FLAGS_tls_key_file, "--tls_key_file");
+  if (!cert || !key) return nullptr;
+  grpc::SslServerCredentialsOptions options;
+  options.pem_key_cert_pairs.push_back({*key, *cert});
+  if (!FLAGS_tls_client_ca_file.empty()) {
+    const std::optional<std::string> ca =
+        ReadFile(FLAGS_tls_client_ca_file, "--tls_client_ca_file");
+    if (!ca) return nullptr;
+    options.pem_root_certs = *ca;
+    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(options);
+}
+
 bool ValidFlags() {
   bool ok = true;
   auto check = [&ok](bool condition, const char* message) {
@@ -88,6 +129,10 @@ bool ValidFlags() {
   check(FLAGS_max_vector_copies > 0, "--max_vector_copies must be positive");
   check(FLAGS_max_streams >= 0, "--max_streams must be >= 0");
   check(FLAGS_max_message_bytes > 0, "--max_message_bytes must be positive");
+  check(FLAGS_tls_cert_file.empty() == FLAGS_tls_key_file.empty(),
+        "--tls_cert_file and --tls_key_file go together");
+  check(FLAGS_tls_client_ca_file.empty() || !FLAGS_tls_cert_file.empty(),
+        "--tls_client_ca_file needs --tls_cert_file and --tls_key_file");
   check(FLAGS_io_threads >= 1, "--io_threads must be >= 1");
   check(FLAGS_vector_threads >= 0, "--vector_threads must be >= 0");
   check(FLAGS_idle_timeout_seconds >= 0, "--idle_timeout_seconds must be >= 0");
@@ -154,8 +199,9 @@ int main(int argc, char** argv) {
   // port would start and steal half the connections instead of failing.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   int port = 0;
-  builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), grpc::InsecureServerCredentials(),
-                           &port);
+  const std::shared_ptr<grpc::ServerCredentials> credentials = ServerCredentials();
+  if (credentials == nullptr) return EXIT_FAILURE;
+  builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), credentials, &port);
   builder.SetMaxReceiveMessageSize(FLAGS_max_message_bytes);
   env_server.AddTo(builder);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
@@ -169,7 +215,10 @@ int main(int argc, char** argv) {
   LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
             << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds
             << " --io_threads=" << FLAGS_io_threads << " --vector_threads=" << vector_threads
-            << (authenticator.enabled() ? "; calls need a token" : "; no authentication");
+            << (authenticator.enabled() ? "; calls need a token" : "; no token needed")
+            << (FLAGS_tls_cert_file.empty()        ? "; plaintext"
+                : FLAGS_tls_client_ca_file.empty() ? "; TLS"
+                                                   : "; mutual TLS");
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);

@@ -41,7 +41,7 @@ void SessionCall::OnStarted(bool ok) {
   }
   live_ = true;
   io_.sessions().insert(this);
-  absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_.client_metadata());
+  absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_);
   if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
   caller_ = *std::move(caller);
   StartRead();

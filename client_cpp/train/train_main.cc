@@ -43,6 +43,9 @@ constexpr char kUsage[] =
     "  --server=HOST:PORT      the gymrpc-server (127.0.0.1:50051)\n"
     "  --auth_token_file=FILE  the token for a server started with --auth_token_file (the\n"
     "                          file's first token)\n"
+    "  --tls_ca_file=FILE      speak TLS, trusting the CAs of this PEM file\n"
+    "  --tls_cert_file=FILE    with --tls_key_file: this client's certificate (mutual TLS)\n"
+    "  --tls_key_file=FILE     the key of --tls_cert_file\n"
     "  --env_kwargs=K=V,...    the environment's kwargs, e.g. mode=residual,slip=[0.8,0.1,0.1,0]\n"
     "  --max_episode_steps=N   overrides the environment's time limit\n"
     "  --seed=N                seeds the agent and the training episodes (0)\n"
@@ -150,6 +153,20 @@ absl::Status Run(int argc, char** argv) {
   client::ChannelOptions channel_options;
   if (const std::string token_file = Get(flags, "auth_token_file"); !token_file.empty()) {
     ASSIGN_OR_RETURN(channel_options.auth_token, client::ReadTokenFile(token_file));
+  }
+  if (const std::string ca_file = Get(flags, "tls_ca_file"); !ca_file.empty()) {
+    ASSIGN_OR_RETURN(channel_options.tls_root_certs, client::ReadPemFile(ca_file));
+  }
+  const std::string cert_file = Get(flags, "tls_cert_file");
+  const std::string key_file = Get(flags, "tls_key_file");
+  if (cert_file.empty() != key_file.empty() ||
+      (!cert_file.empty() && channel_options.tls_root_certs.empty())) {
+    return absl::InvalidArgumentError(
+        "--tls_cert_file and --tls_key_file go together, and with --tls_ca_file");
+  }
+  if (!cert_file.empty()) {
+    ASSIGN_OR_RETURN(channel_options.tls_client_cert, client::ReadPemFile(cert_file));
+    ASSIGN_OR_RETURN(channel_options.tls_client_key, client::ReadPemFile(key_file));
   }
   auto channel = client::MakeChannel(Get(flags, "server", "127.0.0.1:50051"), channel_options);
   ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> env,

@@ -181,10 +181,10 @@ TEST_F(RemoteVectorEnvTest, BadVectorMakesAreRefused) {
             grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(make(2, "", static_cast<v1::AutoresetMode>(9), true).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
-  // The shared server's limit is the default 1,024 environments.
+  // The shared server's limit is the default 1,024 copies per vector environment.
   grpc::Status over = make(5000, "", v1::AUTORESET_MODE_UNSPECIFIED, true);
   EXPECT_EQ(over.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(over.error_message(), HasSubstr("--max_envs"));
+  EXPECT_THAT(over.error_message(), HasSubstr("--max_vector_copies"));
 }
 
 }  // namespace

@@ -33,9 +33,12 @@ std::multimap<grpc::string_ref, grpc::string_ref> Metadata(const std::string& ke
 TEST(AuthenticatorTest, WithoutATokenFileEveryoneIsTheSameAnonymousCaller) {
   const Authenticator none;
   EXPECT_FALSE(none.enabled());
-  absl::StatusOr<std::string> caller = none.Identify({});
+  const std::multimap<grpc::string_ref, grpc::string_ref> no_metadata;
+  absl::StatusOr<std::string> caller = none.Identify(no_metadata);
   ASSERT_TRUE(caller.ok());
   EXPECT_EQ(*caller, "");
+  // A client certificate names the caller when there are no tokens.
+  EXPECT_EQ(*none.Identify(no_metadata, "alice"), "certificate alice");
 }
 
 TEST(AuthenticatorTest, TokensAreIdentifiedByTheirPlaceAndNeverEchoed) {
