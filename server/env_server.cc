@@ -64,8 +64,7 @@ void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Reques
                          Response* response) {
             if (!tracker_.Begin()) return CallTracker::Unavailable();
             const absl::Status status = [&]() -> absl::Status {
-              ASSIGN_OR_RETURN(const std::string caller,
-                               authenticator_.Identify(context));
+              ASSIGN_OR_RETURN(const std::string caller, authenticator_.Identify(context));
               return std::invoke(handle, handlers_, caller, request, response);
             }();
             tracker_.End();
