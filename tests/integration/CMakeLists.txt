@@ -20,6 +20,8 @@ target_compile_definitions(client_faults_test
 add_dependencies(client_faults_test gymrpc-train)
 gymrpc_add_test(NAME server_memory_test SOURCES server_memory_test.cc
                 LIBS gymrpc_client gymrpc_server_process gymrpc_bench_support)
+gymrpc_add_test(NAME error_matrix_test SOURCES error_matrix_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME tls_test SOURCES tls_test.cc LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME concurrent_clients_test SOURCES concurrent_clients_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
