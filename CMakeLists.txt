@@ -11,6 +11,14 @@ endif()
 
 option(GYMRPC_BUILD_TESTS "Build the tests" ON)
 option(GYMRPC_WERROR "Treat compiler warnings as errors" OFF)
+# Sanitizers for every target, e.g. "address,undefined" or "thread" (GCC's -fsanitize list);
+# empty: none. A sanitizer finding fails the run: no recovery, a report and a non-zero exit.
+set(GYMRPC_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined")
+if(GYMRPC_SANITIZE)
+  add_compile_options(-fsanitize=${GYMRPC_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GYMRPC_SANITIZE})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GymrpcWarnings)

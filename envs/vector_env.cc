@@ -114,20 +114,22 @@ absl::StatusOr<VectorResetResult> VectorEnv::Reset(std::optional<uint64_t> seed,
   result.infos.resize(n);
   std::vector<absl::Status> statuses(n);
   std::vector<uint8_t> reset(n, 0);  // Whether the copy's own Reset succeeded.
-  ForEachCopy([&](int64_t i) {
-    const auto c = static_cast<size_t>(i);
-    if (!selected(c)) return;
-    const std::optional<uint64_t> copy_seed =
-        seed.has_value() ? std::optional<uint64_t>(*seed + c) : std::nullopt;
-    absl::StatusOr<ResetResult> r = envs_[c]->Reset(copy_seed, options);
-    if (!r.ok()) {
-      statuses[c] = r.status();
-      return;
-    }
-    reset[c] = 1;
-    statuses[c] = StoreObservation(i, r->observation);
-    result.infos[c] = std::move(r->info);
-  });
+  ForEachCopy(
+      [&](int64_t i) {
+        const auto c = static_cast<size_t>(i);
+        if (!selected(c)) return;
+        const std::optional<uint64_t> copy_seed =
+            seed.has_value() ? std::optional<uint64_t>(*seed + c) : std::nullopt;
+        absl::StatusOr<ResetResult> r = envs_[c]->Reset(copy_seed, options);
+        if (!r.ok()) {
+          statuses[c] = r.status();
+          return;
+        }
+        reset[c] = 1;
+        statuses[c] = StoreObservation(i, r->observation);
+        result.infos[c] = std::move(r->info);
+      },
+      /*is_step=*/false);
   if (absl::Status error = FirstError(statuses); !error.ok()) {
     // Copies that refused changed nothing; if none reset, neither did the vector environment.
     if (std::find(reset.begin(), reset.end(), 1) != reset.end()) {
@@ -149,10 +151,12 @@ absl::StatusOr<VectorStepResult> VectorEnv::Step(const Tensor& actions) {
   VectorStepResult result;
   result.infos.resize(n);
   std::vector<CopyStep> steps(n);
-  ForEachCopy([&](int64_t i) {
-    const auto c = static_cast<size_t>(i);
-    steps[c].status = StepCopy(i, rows[c], steps[c], result.infos[c]);
-  });
+  ForEachCopy(
+      [&](int64_t i) {
+        const auto c = static_cast<size_t>(i);
+        steps[c].status = StepCopy(i, rows[c], steps[c], result.infos[c]);
+      },
+      /*is_step=*/true);
   for (size_t i = 0; i < n; ++i) {
     if (!steps[i].status.ok()) {
       phases_.assign(n, Phase::kNeedsReset);
@@ -169,11 +173,16 @@ absl::StatusOr<VectorStepResult> VectorEnv::Step(const Tensor& actions) {
 }
 
 bool VectorEnv::runs_in_parallel() const {
-  return pool_ != nullptr && pool_->num_threads() > 1 && num_envs() > 1 &&
-         work_seconds_ >= std::chrono::duration<double>(parallel_work_threshold_).count();
+  if (pool_ == nullptr || pool_->num_threads() < 2 || num_envs() < 2 || calls_measured_ == 0) {
+    return false;
+  }
+  const int n = std::min(calls_measured_, kRecentCalls);
+  const double least =
+      *std::min_element(recent_work_seconds_.begin(), recent_work_seconds_.begin() + n);
+  return least >= std::chrono::duration<double>(parallel_work_threshold_).count();
 }
 
-void VectorEnv::ForEachCopy(absl::FunctionRef<void(int64_t)> fn) {
+void VectorEnv::ForEachCopy(absl::FunctionRef<void(int64_t)> fn, bool is_step) {
   // The work is the sum of the copies' own times: what one thread would take. Measured per copy,
   // it leaves out the pool's wake-ups, which would otherwise keep a vector environment on the
   // pool that a slow first call put there.
@@ -190,9 +199,10 @@ void VectorEnv::ForEachCopy(absl::FunctionRef<void(int64_t)> fn) {
   } else {
     for (int64_t i = 0; i < num_envs(); ++i) timed(i);
   }
-  const double seconds = static_cast<double>(work_nanoseconds.load()) * 1e-9;
-  constexpr double kWeight = 0.2;  // of the newest call: a few calls forget a slow spell
-  work_seconds_ = work_seconds_ == 0 ? seconds : (1 - kWeight) * work_seconds_ + kWeight * seconds;
+  if (!is_step) return;
+  recent_work_seconds_[calls_measured_ % kRecentCalls] =
+      static_cast<double>(work_nanoseconds.load()) * 1e-9;
+  ++calls_measured_;
 }
 
 absl::Status VectorEnv::CheckCanStep() const {

@@ -61,6 +61,7 @@
 #ifndef GYMRPC_ENVS_VECTOR_ENV_H_
 #define GYMRPC_ENVS_VECTOR_ENV_H_
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -107,8 +108,9 @@ class VectorEnv {
   // The work of one call over all copies, above which they run on the pool: a little more than
   // two thread wake-ups on the 2-core development machine.
   static constexpr std::chrono::microseconds kParallelWorkThreshold{60};
-  // Whether the next call runs on the pool: the measured work of recent calls is above the
-  // threshold.
+  // Whether the next call runs on the pool: the measured work of each of the recent calls is
+  // above the threshold (the least of them, so that one slow call, a cold start or a
+  // preemption, does not move cheap copies onto the pool).
   bool runs_in_parallel() const;
   // Replaces kParallelWorkThreshold for this vector environment (0: always on the pool).
   void set_parallel_work_threshold(std::chrono::microseconds threshold) {
@@ -122,9 +124,9 @@ class VectorEnv {
   VectorEnv(std::vector<std::unique_ptr<Env>> envs, AutoresetMode autoreset_mode, ThreadPool* pool,
             Space observation_space, Space action_space);
 
-  // Runs fn(i) for every copy, on the pool when runs_in_parallel(), and updates the estimate of
-  // a call's work.
-  void ForEachCopy(absl::FunctionRef<void(int64_t)> fn);
+  // Runs fn(i) for every copy, on the pool when runs_in_parallel(); a step (`is_step`) also
+  // records its work, which resets, cheaper and rare, would only blur.
+  void ForEachCopy(absl::FunctionRef<void(int64_t)> fn, bool is_step);
   absl::Status CheckCanStep() const;
   // The copies' actions, each checked against the single action space.
   absl::StatusOr<std::vector<Tensor>> SplitActions(const Tensor& actions) const;
@@ -140,9 +142,11 @@ class VectorEnv {
   Space observation_space_;
   Space action_space_;
   std::vector<Phase> phases_;
-  // A moving average of the time a call over all copies takes on one thread, in seconds; the
-  // first call runs on the caller's thread to measure it.
-  double work_seconds_ = 0;
+  // The work of the last calls over all copies (the time one thread would take), in seconds,
+  // oldest overwritten first; the first call runs on the caller's thread to measure it.
+  static constexpr int kRecentCalls = 8;
+  std::array<double, kRecentCalls> recent_work_seconds_{};
+  int calls_measured_ = 0;
   std::chrono::microseconds parallel_work_threshold_ = kParallelWorkThreshold;
   std::vector<int64_t> observations_shape_;  // (N, *single shape)
   Tensor::Storage observations_;             // The copies' last observations, stacked.
