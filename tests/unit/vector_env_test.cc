@@ -516,7 +516,7 @@ TEST(VectorEnvThreadsTest, VectorEnvironmentsShareAPoolFromSeveralThreads) {
   for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(actual[i] == expected[i]) << "seed " << i;
 }
 
-// A copy whose steps take at least 200 us: CartPole-v1 and a sleep.
+// A copy whose steps take at least 1 ms: CartPole-v1 and a sleep.
 class SlowCartPole final : public Env {
  public:
   SlowCartPole() : inner_(MakeSingle("CartPole-v1")) {}
@@ -526,7 +526,7 @@ class SlowCartPole final : public Env {
     return inner_->Reset(seed, options);
   }
   absl::StatusOr<StepResult> Step(const Tensor& action) override {
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
     return inner_->Step(action);
   }
   absl::StatusOr<RenderFrame> Render() override { return inner_->Render(); }
@@ -543,8 +543,11 @@ TEST(VectorEnvThreadsTest, OnlyCopiesWorthWakingThreadsForStepOnThePool) {
   absl::StatusOr<std::unique_ptr<VectorEnv>> slow =
       VectorEnv::Create(std::move(slow_copies), AutoresetMode::kNextStep, &pool);
   ASSERT_TRUE(slow.ok()) << slow.status();
-  // 8 CartPole steps take about 14 us, 8 slow ones at least 1.6 ms: far from the threshold on
-  // either side. A cheap call that the machine preempts may look slow for a few calls after.
+  // A threshold of 4 ms: 8 CartPole steps take about 14 us (up to 10 times that in sanitizer
+  // builds), 8 slow ones at least 8 ms, far from it on either side. A cheap call that the
+  // machine preempts may look slow for a few calls after.
+  cheap->set_parallel_work_threshold(std::chrono::milliseconds(4));
+  (*slow)->set_parallel_work_threshold(std::chrono::milliseconds(4));
   const Tensor actions(DType::kInt64, {8}, std::vector<int64_t>(8, 1));
   int cheap_parallel_calls = 0;
   int slow_parallel_calls = 0;
