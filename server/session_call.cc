@@ -32,6 +32,10 @@ void SessionCall::OnStarted(bool ok) {
   Await(io_, services_);
   // A stream opened after draining started has nothing to wait for.
   if (services_.tracker.draining()) return Finish(CallTracker::Unavailable());
+  // Identified first, so that clients without a token cannot take the streams' places.
+  absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_);
+  if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
+  caller_ = *std::move(caller);
   if (!services_.tracker.StreamOpened()) {
     return Finish(grpc::Status(
         grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -41,9 +45,6 @@ void SessionCall::OnStarted(bool ok) {
   }
   live_ = true;
   io_.sessions().insert(this);
-  absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_);
-  if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
-  caller_ = *std::move(caller);
   StartRead();
 }
 
