@@ -2,13 +2,11 @@
 
 #include <grpcpp/support/client_interceptor.h>
 
-#include <fstream>
-#include <iterator>
 #include <vector>
 
-#include "absl/strings/ascii.h"
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+#include "common/text_file.h"
 
 namespace gymrpc::client {
 namespace {
@@ -62,21 +60,14 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
       target, credentials, grpc::ChannelArguments(), std::move(interceptors));
 }
 
-absl::StatusOr<std::string> ReadPemFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return absl::NotFoundError(absl::StrCat("cannot read ", path));
-  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-}
+absl::StatusOr<std::string> ReadPemFile(const std::string& path) { return ReadWholeFile(path); }
 
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) return absl::NotFoundError(absl::StrCat("cannot read the token file ", path));
-  std::string line;
-  while (std::getline(file, line)) {
-    const absl::string_view token = absl::StripAsciiWhitespace(line);
-    if (!token.empty() && !absl::StartsWith(token, "#")) return std::string(token);
+  ASSIGN_OR_RETURN(std::vector<TokenLine> tokens, ReadTokenLines(path));
+  if (tokens.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("the token file ", path, " has no token"));
   }
-  return absl::InvalidArgumentError(absl::StrCat("the token file ", path, " has no token"));
+  return std::move(tokens.front().token);
 }
 
 }  // namespace gymrpc::client

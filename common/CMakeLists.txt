@@ -4,6 +4,7 @@ add_library(gymrpc_common
   space.cc
   tensor.cc
   tensor_value.cc
+  text_file.cc
   thread_pool.cc
   value.cc
 )

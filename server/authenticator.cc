@@ -1,11 +1,11 @@
 #include "server/authenticator.h"
 
 #include <algorithm>
-#include <fstream>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+#include "common/text_file.h"
 
 namespace gymrpc::server {
 namespace {
@@ -27,26 +27,19 @@ bool ConstantTimeEquals(absl::string_view a, absl::string_view b) {
 }  // namespace
 
 absl::StatusOr<Authenticator> Authenticator::FromTokenFile(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    return absl::NotFoundError(absl::StrCat("cannot read the token file ", path));
-  }
-  std::vector<std::string> tokens;
-  std::string line;
-  for (int number = 1; std::getline(file, line); ++number) {
-    const absl::string_view token = absl::StripAsciiWhitespace(line);
-    if (token.empty() || absl::StartsWith(token, "#")) continue;
-    if (token.size() < kMinTokenLength) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "the token on line ", number, " of ", path, " is shorter than ", kMinTokenLength,
-          " characters; use a long random one, e.g. from "
-          "`openssl rand -hex 32`"));
-    }
-    tokens.emplace_back(token);
-  }
-  if (tokens.empty()) {
+  ASSIGN_OR_RETURN(std::vector<TokenLine> lines, ReadTokenLines(path));
+  if (lines.empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("the token file ", path, " has no token: put one per line"));
+  }
+  std::vector<std::string> tokens;
+  for (TokenLine& line : lines) {
+    if (line.token.size() < kMinTokenLength) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "the token on line ", line.line, " of ", path, " is shorter than ", kMinTokenLength,
+          " characters; use a long random one, e.g. from `openssl rand -hex 32`"));
+    }
+    tokens.push_back(std::move(line.token));
   }
   return Authenticator(std::move(tokens));
 }

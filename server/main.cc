@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "common/text_file.h"
 #include "common/thread_pool.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
@@ -88,12 +89,12 @@ std::string HostPort(const std::string& host, int port) {
 
 // The whole of `path`, or nothing (with a logged error) when it cannot be read.
 std::optional<std::string> ReadFile(const std::string& path, const char* flag) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    LOG(ERROR) << flag << ": cannot read " << path;
+  absl::StatusOr<std::string> contents = gymrpc::ReadWholeFile(path);
+  if (!contents.ok()) {
+    LOG(ERROR) << flag << ": " << contents.status().message();
     return std::nullopt;
   }
-  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  return *std::move(contents);
 }
 
 // Plaintext, or TLS (mutual with a client CA) from the --tls_* flags; null when a file cannot
