@@ -1,5 +1,5 @@
 # Integration tests: the real gymrpc-server process on a loopback port, driven by the client.
-add_library(gymrpc_server_process server_process.cc)
+add_library(gymrpc_server_process server_process.cc child_process.cc)
 target_link_libraries(gymrpc_server_process PUBLIC absl::statusor absl::strings)
 target_include_directories(gymrpc_server_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(gymrpc_server_process

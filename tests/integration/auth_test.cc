@@ -15,6 +15,7 @@
 #include "client_cpp/session_stream.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/scratch_dir.h"
 
 namespace gymrpc::client {
 namespace {
@@ -27,7 +28,8 @@ constexpr char kBob[] = "bob-0123456789abcdef0123456789ab";
 class AuthTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const std::string path = ::testing::TempDir() + "/gymrpc_auth_test_tokens";
+    dir_ = new testing::ScratchDir("gymrpc_auth_test");
+    const std::string path = dir_->Path("tokens");
     std::ofstream(path) << "# two trainers\n" << kAlice << "\n" << kBob << "\n";
     absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
         testing::ServerProcess::Start({"--auth_token_file=" + path});
@@ -40,6 +42,8 @@ class AuthTest : public ::testing::Test {
     }
     delete server_;
     server_ = nullptr;
+    delete dir_;
+    dir_ = nullptr;
   }
 
   static std::shared_ptr<grpc::Channel> ChannelWith(const std::string& token) {
@@ -47,6 +51,7 @@ class AuthTest : public ::testing::Test {
   }
 
   inline static testing::ServerProcess* server_ = nullptr;
+  inline static testing::ScratchDir* dir_ = nullptr;
 };
 
 TEST_F(AuthTest, CallsWithoutAKnownTokenAreUnauthenticated) {
@@ -122,7 +127,8 @@ TEST_F(AuthTest, HealthChecksNeedNoToken) {
 }
 
 TEST(AuthStartTest, AServerRefusesABadTokenFile) {
-  const std::string path = ::testing::TempDir() + "/gymrpc_auth_test_short";
+  const testing::ScratchDir dir("gymrpc_auth_start_test");
+  const std::string path = dir.Path("short_tokens");
   std::ofstream(path) << "short\n";
   EXPECT_FALSE(testing::ServerProcess::Start({"--auth_token_file=" + path}).ok());
   EXPECT_FALSE(testing::ServerProcess::Start({"--auth_token_file=" + path + "_missing"}).ok());

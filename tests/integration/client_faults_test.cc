@@ -3,7 +3,6 @@
 // real gymrpc-train, killed with SIGKILL, so it closes nothing.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -15,9 +14,9 @@
 #include <vector>
 
 #include "client_cpp/remote_env.h"
+#include "tests/integration/child_process.h"
 #include "tests/integration/server_process.h"
-
-extern char** environ;
+#include "tests/scratch_dir.h"
 
 namespace gymrpc::client {
 namespace {
@@ -25,14 +24,10 @@ namespace {
 // Starts gymrpc-train on `target` with a budget it will not finish, logging to `out`; its pid,
 // or -1.
 pid_t StartTrainer(const std::string& target, const std::string& out) {
-  std::vector<std::string> args = {GYMRPC_TRAIN_PATH, "--server=" + target, "--env=CartPole-v1",
-                                   "--agent=dqn",     "--steps=100000000",  "--progress=off",
-                                   "--out=" + out};
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  return posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0 ? pid : -1;
+  const std::vector<std::string> args = {
+      GYMRPC_TRAIN_PATH,   "--server=" + target, "--env=CartPole-v1", "--agent=dqn",
+      "--steps=100000000", "--progress=off",     "--out=" + out};
+  return testing::SpawnChild(args);
 }
 
 TEST(ClientFaultsTest, AKilledClientsEnvironmentsAreReapedAndNoOneElsesAre) {
@@ -45,8 +40,8 @@ TEST(ClientFaultsTest, AKilledClientsEnvironmentsAreReapedAndNoOneElsesAre) {
   ASSERT_TRUE(ours->Reset(5).ok());
   std::vector<int64_t> observed;  // our episode, stepped through everything below
 
-  const std::string out = ::testing::TempDir() + "/gymrpc_client_faults_trainer";
-  std::filesystem::remove_all(out);
+  const testing::ScratchDir scratch("gymrpc_client_faults_test");
+  const std::string out = scratch.Path("trainer");
   const pid_t trainer = StartTrainer((*server)->target(), out);
   ASSERT_GT(trainer, 0);
   // The trainer makes both environments before training; its first finished episode shows it

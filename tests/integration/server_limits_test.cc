@@ -16,6 +16,7 @@
 #include "client_cpp/remote_vector_env.h"
 #include "client_cpp/session_stream.h"
 #include "tests/integration/server_process.h"
+#include "tests/scratch_dir.h"
 
 namespace gymrpc::client {
 namespace {
@@ -33,7 +34,8 @@ std::unique_ptr<testing::ServerProcess> StartOrDie(std::vector<std::string> flag
 }
 
 TEST(ServerLimitsTest, EachTokenHoldsAtMostItsShareOfEnvironments) {
-  const std::string tokens = ::testing::TempDir() + "/gymrpc_limits_test_tokens";
+  const testing::ScratchDir dir("gymrpc_limits_test");
+  const std::string tokens = dir.Path("tokens");
   std::ofstream(tokens) << kAlice << "\n" << kBob << "\n";
   std::unique_ptr<testing::ServerProcess> server =
       StartOrDie({"--auth_token_file=" + tokens, "--max_envs_per_client=2"});

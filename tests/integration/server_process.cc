@@ -1,8 +1,8 @@
 #include "tests/integration/server_process.h"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,32 +11,21 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-
-extern char** environ;
+#include "tests/integration/child_process.h"
 
 namespace gymrpc::testing {
 
 absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
     std::vector<std::string> flags) {
   int out[2];
-  if (pipe(out) != 0) return absl::InternalError("pipe failed");
+  if (pipe2(out, O_CLOEXEC) != 0) return absl::InternalError("pipe failed");
   std::vector<std::string> args = {GYMRPC_SERVER_PATH, "--host=127.0.0.1", "--port=0"};
   args.insert(args.end(), flags.begin(), flags.end());
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, out[0]);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = SpawnChild(args, out[1]);
   close(out[1]);
-  if (spawned != 0) {
+  if (pid < 0) {
     close(out[0]);
-    return absl::InternalError(absl::StrCat("cannot start ", argv[0]));
+    return absl::InternalError(absl::StrCat("cannot start ", args[0]));
   }
 
   // Read stdout until the listening line, with a bounded wait.

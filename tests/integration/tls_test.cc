@@ -15,6 +15,7 @@
 #include "client_cpp/channel.h"
 #include "client_cpp/remote_env.h"
 #include "tests/integration/server_process.h"
+#include "tests/scratch_dir.h"
 
 namespace gymrpc::client {
 namespace {
@@ -24,9 +25,7 @@ using ::testing::HasSubstr;
 class TlsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(::testing::TempDir() + "/gymrpc_tls_test");
-    std::filesystem::remove_all(*dir_);
-    std::filesystem::create_directories(*dir_);
+    dir_ = new testing::ScratchDir("gymrpc_tls_test");
     const std::string key = "-newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes";
     // Two CAs: ours, and a stranger's.
     for (const std::string ca : {"ca", "other_ca"}) {
@@ -44,7 +43,7 @@ class TlsTest : public ::testing::Test {
     dir_ = nullptr;
   }
 
-  static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
+  static std::string Path(const std::string& name) { return dir_->Path(name); }
   static void Run(const std::string& command) {
     ASSERT_EQ(std::system((command + " 2>/dev/null").c_str()), 0) << command;
   }
@@ -85,7 +84,7 @@ class TlsTest : public ::testing::Test {
     return RemoteEnv::Make(std::move(c), "Taxi-v3", {}, {.timeout = std::chrono::seconds(5)});
   }
 
-  inline static std::string* dir_ = nullptr;
+  inline static testing::ScratchDir* dir_ = nullptr;
 };
 
 TEST_F(TlsTest, ATlsServerAnswersOnlyTlsClientsThatTrustItsCa) {

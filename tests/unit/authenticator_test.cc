@@ -9,6 +9,8 @@
 #include <map>
 #include <string>
 
+#include "tests/scratch_dir.h"
+
 namespace gymrpc::server {
 namespace {
 
@@ -18,8 +20,13 @@ using ::testing::Not;
 constexpr char kFirst[] = "0123456789abcdef-first";
 constexpr char kSecond[] = "0123456789abcdef-second";
 
+const testing::ScratchDir& Scratch() {
+  static const testing::ScratchDir dir("gymrpc_authenticator_test");  // Removed at exit.
+  return dir;
+}
+
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = Scratch().Path(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -70,7 +77,7 @@ TEST(AuthenticatorTest, TokensAreIdentifiedByTheirPlaceAndNeverEchoed) {
 
 TEST(AuthenticatorTest, BadTokenFilesAreRefusedWithTheReason) {
   absl::StatusOr<Authenticator> missing =
-      Authenticator::FromTokenFile(::testing::TempDir() + "/no_such_token_file");
+      Authenticator::FromTokenFile(Scratch().Path("no_such_token_file"));
   EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
 
   absl::StatusOr<Authenticator> empty =

@@ -27,6 +27,7 @@
 #include "common/tensor.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
+#include "tests/scratch_dir.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {
@@ -211,26 +212,28 @@ TEST(DdpgTest, SoftTargetUpdatesAfterEachTraining) {
 }
 
 TEST(DdpgTest, SaveAndLoad) {
-  const std::string dir = ::testing::TempDir();
+  const testing::ScratchDir scratch("gymrpc_ddpg_test");
+  const std::string ddpg_path = scratch.Path("ddpg_agent");
+  const std::string dqn_path = scratch.Path("dqn_agent");
   const Space obs = Space::Box(-1.0, 1.0, {3});
   const Space act = Space::Box(-2.0, 2.0, {1});
   auto a = MakeDdpg(obs, act, {{"hidden", "8"}}, 1);
   auto b = MakeDdpg(obs, act, {{"hidden", "8"}}, 2);
-  ASSERT_TRUE(a->Save(dir + "/ddpg_agent").ok());
-  ASSERT_TRUE(b->Load(dir + "/ddpg_agent").ok());
+  ASSERT_TRUE(a->Save(ddpg_path).ok());
+  ASSERT_TRUE(b->Load(ddpg_path).ok());
   const Tensor s = Tensor::Vector(std::vector<float>{0.3f, -0.1f, 0.9f});
   EXPECT_EQ(a->Act(s, false), b->Act(s, false));
   auto cp = a->critic().Parameters();
   auto bt = b->critic_target().Parameters();
   EXPECT_TRUE(std::equal(cp.begin(), cp.end(), bt.begin()));
   auto other = MakeDdpg(obs, Space::Box(-1.0, 1.0, {1}), {{"hidden", "8"}});
-  EXPECT_TRUE(absl::StrContains(other->Load(dir + "/ddpg_agent").message(), "action_space"));
+  EXPECT_TRUE(absl::StrContains(other->Load(ddpg_path).message(), "action_space"));
   // A DQN file is refused by DDPG and the other way round.
   Hyperparameters h(Values{{"hidden", "8"}});
   auto dqn = *DqnAgent::Make(obs, Space::Discrete(2), h, 0);
-  ASSERT_TRUE(dqn->Save(dir + "/dqn_agent").ok());
-  EXPECT_TRUE(absl::StrContains(b->Load(dir + "/dqn_agent").message(), "'dqn'"));
-  EXPECT_TRUE(absl::StrContains(dqn->Load(dir + "/ddpg_agent").message(), "'ddpg'"));
+  ASSERT_TRUE(dqn->Save(dqn_path).ok());
+  EXPECT_TRUE(absl::StrContains(b->Load(dqn_path).message(), "'dqn'"));
+  EXPECT_TRUE(absl::StrContains(dqn->Load(ddpg_path).message(), "'ddpg'"));
 }
 
 TEST(DdpgTest, RejectsUnsupportedSpaces) {

@@ -27,6 +27,7 @@
 #include "common/tensor.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
+#include "tests/scratch_dir.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {
@@ -275,8 +276,8 @@ TEST(DqnTest, RejectsUnsupportedSpacesAndSettings) {
 }
 
 TEST(DqnTest, SaveAndLoad) {
-  const std::string dir = ::testing::TempDir();
-  const std::string path = dir + "/dqn_agent";
+  const testing::ScratchDir dir("gymrpc_dqn_test");
+  const std::string path = dir.Path("dqn_agent");
   const Space obs = Space::Box(-1.0, 1.0, {2});
   auto a = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}}, 1);
   auto b = MakeDqn(obs, Space::Discrete(2), {{"hidden", "8"}}, 2);
@@ -306,10 +307,10 @@ TEST(DqnTest, SaveAndLoad) {
   EXPECT_TRUE(absl::StrContains(status.message(), "observation_scaling")) << status;
   AgentFile ddpg_file;
   ddpg_file.fields = {{"kind", "ddpg"}};
-  ASSERT_TRUE(ddpg_file.Save(dir + "/ddpg_agent").ok());
-  status = b->Load(dir + "/ddpg_agent");
+  ASSERT_TRUE(ddpg_file.Save(dir.Path("ddpg_agent")).ok());
+  status = b->Load(dir.Path("ddpg_agent"));
   EXPECT_TRUE(absl::StrContains(status.message(), "'ddpg'")) << status;
-  EXPECT_FALSE(b->Load(dir + "/missing").ok());
+  EXPECT_FALSE(b->Load(dir.Path("missing")).ok());
   EXPECT_EQ(b->steps(), 7);
 }
 

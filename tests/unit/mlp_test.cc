@@ -17,6 +17,7 @@
 #include "client_cpp/nn/activation.h"
 #include "common/rng.h"
 #include "gmock/gmock.h"
+#include "tests/scratch_dir.h"
 
 namespace gymrpc::nn {
 namespace {
@@ -52,9 +53,8 @@ bool BitEqual(const A& a, const B& b) {
 }
 
 std::string TempPath(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "gymrpc_mlp_test";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static const testing::ScratchDir dir("gymrpc_mlp_test");  // Removed at exit.
+  return dir.Path(name);
 }
 
 TEST(ActivationTest, NamesRoundTrip) {

@@ -12,18 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "tests/scratch_dir.h"
+
 namespace gymrpc::client {
 namespace {
 
 using ::testing::HasSubstr;
 
-// A fresh path in the test's temporary directory.
+// A path in this test process's own directory.
 std::string TempPath(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "gymrpc_png_test";
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path path = dir / name;
-  std::filesystem::remove(path);
-  return path.string();
+  static const testing::ScratchDir dir("gymrpc_png_test");  // Removed at exit.
+  return dir.Path(name);
 }
 
 // A (height, width, channels) image whose every byte differs from its neighbours'.

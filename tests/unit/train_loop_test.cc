@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "client_cpp/train/kwargs_flag.h"
 #include "client_cpp/train/loop.h"
+#include "tests/scratch_dir.h"
 
 namespace gymrpc::train {
 namespace {
@@ -126,9 +127,8 @@ TEST(TrainLoopTest, TheAgentSeesTruncationApartFromTermination) {
 }
 
 TEST(TrainLoopTest, TheBestEvaluatedPolicyIsKeptAndLogged) {
-  const std::string out = ::testing::TempDir() + "/train_loop_best";
-  std::filesystem::remove_all(out);
-  std::filesystem::create_directories(out);
+  const testing::ScratchDir scratch("gymrpc_train_loop_test");
+  const std::string out = scratch.dir().string();
   Corridor env(4, 10);
   Corridor eval_env(4, 10);
   FadingAgent agent(3);  // Skilled for three episodes, useless after.

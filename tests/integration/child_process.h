@@ -1,0 +1,21 @@
+// SpawnChild: starts a program of the build for a test, tied to the test. A test that aborts
+// (a failed ASSERT in a fixture, a crash) leaves no orphan behind: an orphan would keep CTest's
+// output pipe open, and CTest would wait for it until the test's timeout.
+#ifndef GYMRPC_TESTS_INTEGRATION_CHILD_PROCESS_H_
+#define GYMRPC_TESTS_INTEGRATION_CHILD_PROCESS_H_
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace gymrpc::testing {
+
+// Runs args[0] with `args`, its stdout on `stdout_fd` when that is not -1. The child is killed
+// (SIGKILL) when the thread that spawned it ends, so spawn from the test's own thread. Returns
+// the child's pid, or -1 if it could not be started.
+pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd = -1);
+
+}  // namespace gymrpc::testing
+
+#endif  // GYMRPC_TESTS_INTEGRATION_CHILD_PROCESS_H_
