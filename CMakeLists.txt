@@ -20,6 +20,16 @@ if(GYMRPC_SANITIZE)
   add_link_options(-fsanitize=${GYMRPC_SANITIZE})
 endif()
 
+# The libFuzzer target (fuzz/); needs clang. Every target gets the fuzzer's coverage
+# instrumentation, so that it sees into the handlers it drives.
+option(GYMRPC_FUZZ "Build the fuzz targets (clang only)" OFF)
+if(GYMRPC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GYMRPC_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GymrpcWarnings)
 
@@ -49,6 +59,9 @@ add_subdirectory(client_cpp)
 add_subdirectory(client_python)
 add_subdirectory(examples)
 add_subdirectory(bench)
+if(GYMRPC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GYMRPC_BUILD_TESTS)
   enable_testing()

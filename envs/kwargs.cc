@@ -97,7 +97,8 @@ const char* KwargTypeName(KwargType type) {
 absl::StatusOr<Kwargs> Kwargs::Parse(absl::string_view env_id, const std::vector<KwargSpec>& specs,
                                      const Struct& given) {
   Kwargs kwargs;
-  for (const auto& [name, value] : given) {
+  for (const auto& [given_name, value] : given) {
+    const std::string& name = given_name;  // Clang 14 lambdas cannot capture bindings.
     auto spec = std::find_if(specs.begin(), specs.end(),
                              [&](const KwargSpec& s) { return s.name == name; });
     if (spec == specs.end()) {
