@@ -1,9 +1,13 @@
-# The C++ client library: RemoteEnv, the agent-facing Env interface, PNG output of frames.
-add_library(gymrpc_client channel.cc png.cc remote_env.cc remote_vector_env.cc session_stream.cc
-                          unary_call.cc)
+add_subdirectory(tensorboard)
+
+# The C++ client library: RemoteEnv and RemoteVectorEnv (and their reconnection), vector
+# environments spread over several servers, the agent-facing Env interface, PNG output of frames.
+add_library(gymrpc_client backoff.cc channel.cc multi_server_vector_env.cc png.cc reconnect.cc
+                          remote_env.cc remote_vector_env.cc session_stream.cc unary_call.cc)
 target_link_libraries(gymrpc_client PUBLIC gymrpc_common gymrpc_wire gymrpc_proto gRPC::grpc++
                                     PRIVATE PkgConfig::STB)
 gymrpc_set_warnings(gymrpc_client)
+add_library(gymrpc::client ALIAS gymrpc_client)
 
 # Neural networks on Eigen: MLP, losses, Adam.
 add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc)
@@ -33,9 +37,11 @@ target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)
 
 # The training loop and gymrpc-train.
-add_library(gymrpc_train train/csv_writer.cc train/kwargs_flag.cc train/loop.cc
-                         train/progress_line.cc train/training_run.cc train/vector_loop.cc)
-target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client absl::str_format)
+add_library(gymrpc_train train/atomic_file.cc train/checkpoint.cc train/csv_writer.cc
+                         train/kwargs_flag.cc train/loop.cc train/progress_line.cc
+                         train/training_run.cc train/vector_loop.cc)
+target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
+                                   absl::str_format)
 gymrpc_set_warnings(gymrpc_train)
 
 add_executable(gymrpc-train train/train_main.cc)

@@ -30,6 +30,13 @@ class Env {
   virtual absl::StatusOr<RenderFrame> Render() = 0;
   // Gymnasium's close(). Later calls fail; closing twice is fine.
   virtual absl::Status Close() = 0;
+  // Makes the environment again, with the same settings, after it was lost: a call failed with
+  // UNAVAILABLE (its server went away) or NOT_FOUND (the server no longer knows it). The
+  // episode in flight is lost; as after a make, the next call must be Reset. An environment that
+  // cannot be lost (a local one) cannot be made again: Unimplemented.
+  virtual absl::Status Reconnect() {
+    return absl::UnimplementedError("this environment cannot be made again");
+  }
 };
 
 }  // namespace gymrpc::client

@@ -1,6 +1,7 @@
 #include "client_cpp/remote_env.h"
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/reconnect.h"
 #include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
@@ -16,16 +17,15 @@ absl::StatusOr<std::unique_ptr<RemoteEnv>> RemoteEnv::Make(std::shared_ptr<grpc:
   wire::StructToProto(kwargs, request.mutable_kwargs());
   request.set_render_mode(options.render_mode);
   if (options.max_episode_steps) request.set_max_episode_steps(*options.max_episode_steps);
-  v1::MakeResponse response;
   auto stub = v1::EnvService::NewStub(channel);
-  RETURN_IF_ERROR(wire::FromGrpcStatus(
-      stub->Make(ContextWithTimeout(options.timeout).get(), request, &response)));
+  ASSIGN_OR_RETURN(v1::MakeResponse response, CallMake(*stub, request, options.timeout));
   ASSIGN_OR_RETURN(Space observation_space,
                    wire::SpaceFromProto(response.spec().observation_space()));
   ASSIGN_OR_RETURN(Space action_space, wire::SpaceFromProto(response.spec().action_space()));
-  return std::unique_ptr<RemoteEnv>(new RemoteEnv(
-      std::move(channel), std::move(options), std::move(*response.mutable_handle()),
-      std::move(*response.mutable_spec()), std::move(observation_space), std::move(action_space)));
+  return std::unique_ptr<RemoteEnv>(
+      new RemoteEnv(std::move(channel), std::move(options), std::move(request),
+                    std::move(*response.mutable_handle()), std::move(*response.mutable_spec()),
+                    std::move(observation_space), std::move(action_space)));
 }
 
 absl::StatusOr<std::unique_ptr<RemoteEnv>> RemoteEnv::Make(const std::string& target,
@@ -37,11 +37,12 @@ absl::StatusOr<std::unique_ptr<RemoteEnv>> RemoteEnv::Make(const std::string& ta
 }
 
 RemoteEnv::RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options,
-                     std::string handle, v1::EnvSpec spec, Space observation_space,
-                     Space action_space)
+                     v1::MakeRequest make_request, std::string handle, v1::EnvSpec spec,
+                     Space observation_space, Space action_space)
     : channel_(std::move(channel)),
       stub_(v1::EnvService::NewStub(channel_)),
       options_(std::move(options)),
+      make_request_(std::move(make_request)),
       handle_(std::move(handle)),
       spec_(std::move(spec)),
       observation_space_(std::move(observation_space)),
@@ -134,6 +135,29 @@ absl::Status RemoteEnv::Close() {
   session_.End();  // The stream ends before the environment goes.
   closed_ = true;
   return CloseHandle(*stub_, handle_, options_.timeout);
+}
+
+absl::Status RemoteEnv::Reconnect() {
+  RETURN_IF_ERROR(CheckOpen());
+  session_.End();  // A stream to a server that went away is broken anyway.
+  ASSIGN_OR_RETURN(v1::MakeResponse response,
+                   RemakeWhenServerAnswers(*channel_, *stub_, handle_, make_request_,
+                                           options_.timeout, options_.reconnect));
+  absl::StatusOr<Space> observation_space =
+      wire::SpaceFromProto(response.spec().observation_space());
+  absl::StatusOr<Space> action_space = wire::SpaceFromProto(response.spec().action_space());
+  if (!observation_space.ok() || !action_space.ok() || *observation_space != observation_space_ ||
+      *action_space != action_space_) {
+    CloseHandle(*stub_, response.handle(), options_.timeout).IgnoreError();
+    return absl::FailedPreconditionError(
+        absl::StrCat("the server now offers ", spec_.id(), " with other spaces than ",
+                     observation_space_.ToString(), " -> ", action_space_.ToString(),
+                     "; make a new environment (and agent) for it"));
+  }
+  handle_ = std::move(*response.mutable_handle());
+  spec_ = std::move(*response.mutable_spec());
+  session_.Rebind(handle_);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<TransitionModel> RemoteEnv::GetTransitionModel() {

@@ -1,6 +1,8 @@
 // RemoteEnv: an environment that lives in a gymrpc-server, with the Gym API. Every call has a
 // deadline; errors are absl::Status values carrying the server's gRPC code and message. Calls
-// are unary RPCs, or with MakeOptions::streaming ride on one Session stream.
+// are unary RPCs, or with MakeOptions::streaming ride on one Session stream. A server that has
+// gone away answers every call with UNAVAILABLE at once (calls do not wait for it to come back);
+// Reconnect then waits for it and makes the environment again.
 //
 //   auto env = gymrpc::client::RemoteEnv::Make("127.0.0.1:50051", "Taxi-v3", {},
 //                                              {.render_mode = "ansi"});
@@ -18,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "client_cpp/backoff.h"
 #include "client_cpp/env.h"
 #include "client_cpp/session_stream.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
@@ -35,6 +38,9 @@ struct MakeOptions {
   // call each: the same answers and errors, without a round of call setup per step. A stream
   // that ends or misses a deadline fails that call; the next call opens a new stream.
   bool streaming = false;
+  // How Reconnect waits for a server that went away: 250 ms growing to 5 s between attempts,
+  // for 60 s in all.
+  BackoffPolicy reconnect;
 };
 
 class RemoteEnv final : public Env {
@@ -68,23 +74,37 @@ class RemoteEnv final : public Env {
   absl::StatusOr<StepResult> Step(int64_t action) { return Step(Tensor::Scalar(action)); }
   absl::StatusOr<RenderFrame> Render() override;
   absl::Status Close() override;
+  // Makes the environment again on the same channel after its server went away (a call failed
+  // with UNAVAILABLE) or forgot it (NOT_FOUND: a restarted server, or one that closed it for
+  // being idle): waits, with MakeOptions::reconnect's backoff, until the server answers, closes
+  // the old environment if the server still has it, and makes a new one with the same id,
+  // kwargs, render mode, time limit and streaming mode. The episode in flight is lost: as after
+  // Make, the next call must be Reset (Step is FAILED_PRECONDITION before it). Errors:
+  // DEADLINE_EXCEEDED when the server did not answer within the policy's deadline (the message
+  // says how long and the last failure); the server's own status when it refuses the new
+  // environment (no such id, RESOURCE_EXHAUSTED, UNAUTHENTICATED); FAILED_PRECONDITION when it
+  // offers the environment with other spaces, or after Close.
+  absl::Status Reconnect() override;
 
   // Gymnasium's env.unwrapped.P, for environments whose spec has has_transition_model.
   absl::StatusOr<TransitionModel> GetTransitionModel();
 
   // The spec as made: id, description, spaces, limits, render modes, kwargs.
   const v1::EnvSpec& spec() const { return spec_; }
+  // The server's handle; a new one after Reconnect.
   const std::string& handle() const { return handle_; }
 
  private:
-  RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options, std::string handle,
-            v1::EnvSpec spec, Space observation_space, Space action_space);
+  RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options,
+            v1::MakeRequest make_request, std::string handle, v1::EnvSpec spec,
+            Space observation_space, Space action_space);
 
   absl::Status CheckOpen() const;
 
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::EnvService::Stub> stub_;
   MakeOptions options_;
+  v1::MakeRequest make_request_;  // what Reconnect sends again
   std::string handle_;
   v1::EnvSpec spec_;
   Space observation_space_;

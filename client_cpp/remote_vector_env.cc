@@ -1,6 +1,7 @@
 #include "client_cpp/remote_vector_env.h"
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/reconnect.h"
 #include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
@@ -39,28 +40,27 @@ absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> RemoteVectorEnv::Make(
   request.set_num_envs(num_envs);
   request.set_autoreset_mode(AutoresetModeToProto(options.autoreset_mode));
   if (options.max_episode_steps) request.set_max_episode_steps(*options.max_episode_steps);
-  v1::MakeResponse response;
   auto stub = v1::EnvService::NewStub(channel);
-  RETURN_IF_ERROR(wire::FromGrpcStatus(
-      stub->Make(ContextWithTimeout(options.timeout).get(), request, &response)));
+  ASSIGN_OR_RETURN(v1::MakeResponse response, CallMake(*stub, request, options.timeout));
   ASSIGN_OR_RETURN(Space single_observation,
                    wire::SpaceFromProto(response.spec().observation_space()));
   ASSIGN_OR_RETURN(Space single_action, wire::SpaceFromProto(response.spec().action_space()));
   ASSIGN_OR_RETURN(Space observation, BatchSpace(single_observation, response.num_envs()));
   ASSIGN_OR_RETURN(Space action, BatchSpace(single_action, response.num_envs()));
   return std::unique_ptr<RemoteVectorEnv>(new RemoteVectorEnv(
-      std::move(channel), options, std::move(*response.mutable_handle()), response.num_envs(),
-      std::move(*response.mutable_spec()), std::move(single_observation), std::move(single_action),
-      std::move(observation), std::move(action)));
+      std::move(channel), options, std::move(request), std::move(*response.mutable_handle()),
+      response.num_envs(), std::move(*response.mutable_spec()), std::move(single_observation),
+      std::move(single_action), std::move(observation), std::move(action)));
 }
 
 RemoteVectorEnv::RemoteVectorEnv(std::shared_ptr<grpc::Channel> channel, VectorMakeOptions options,
-                                 std::string handle, int num_envs, v1::EnvSpec spec,
-                                 Space single_observation, Space single_action, Space observation,
-                                 Space action)
+                                 v1::MakeRequest make_request, std::string handle, int num_envs,
+                                 v1::EnvSpec spec, Space single_observation, Space single_action,
+                                 Space observation, Space action)
     : channel_(std::move(channel)),
       stub_(v1::EnvService::NewStub(channel_)),
       options_(options),
+      make_request_(std::move(make_request)),
       handle_(std::move(handle)),
       num_envs_(num_envs),
       spec_(std::move(spec)),
@@ -139,6 +139,31 @@ absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
                                             " copies with another number of results"));
   }
   return result;
+}
+
+absl::Status RemoteVectorEnv::Reconnect() {
+  RETURN_IF_ERROR(CheckOpen());
+  session_.End();
+  ASSIGN_OR_RETURN(v1::MakeResponse response,
+                   RemakeWhenServerAnswers(*channel_, *stub_, handle_, make_request_,
+                                           options_.timeout, options_.reconnect));
+  absl::StatusOr<Space> single_observation =
+      wire::SpaceFromProto(response.spec().observation_space());
+  absl::StatusOr<Space> single_action = wire::SpaceFromProto(response.spec().action_space());
+  if (response.num_envs() != num_envs_ || !single_observation.ok() || !single_action.ok() ||
+      *single_observation != single_observation_space_ || *single_action != single_action_space_) {
+    CloseHandle(*stub_, response.handle(), options_.timeout).IgnoreError();
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the server now makes ", response.num_envs(), " copies of ", spec_.id(), " with spaces ",
+        single_observation.ok() ? single_observation->ToString() : "(invalid)", " -> ",
+        single_action.ok() ? single_action->ToString() : "(invalid)", ", not ", num_envs_, " with ",
+        single_observation_space_.ToString(), " -> ", single_action_space_.ToString(),
+        "; make a new vector environment for it"));
+  }
+  handle_ = std::move(*response.mutable_handle());
+  spec_ = std::move(*response.mutable_spec());
+  session_.Rebind(handle_);
+  return absl::OkStatus();
 }
 
 absl::Status RemoteVectorEnv::Close() {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "client_cpp/backoff.h"
 #include "client_cpp/session_stream.h"
 #include "client_cpp/vector_env.h"
 #include "common/gym_types.h"
@@ -35,6 +36,8 @@ struct VectorMakeOptions {
   std::chrono::milliseconds timeout{10'000};
   // Reset and Step ride on one Session stream (as MakeOptions::streaming).
   bool streaming = false;
+  // How Reconnect waits for a server that went away (as MakeOptions::reconnect).
+  BackoffPolicy reconnect;
 };
 
 class RemoteVectorEnv final : public VectorEnv {
@@ -65,20 +68,27 @@ class RemoteVectorEnv final : public VectorEnv {
   // One action per copy, stacked: shape (num_envs, *single action shape).
   absl::StatusOr<VectorStepResult> Step(const Tensor& actions) override;
   absl::Status Close();
+  // As RemoteEnv::Reconnect: waits with VectorMakeOptions::reconnect's backoff for the server,
+  // and makes the copies again with the same id, number, kwargs, time limit, autoreset and
+  // streaming mode. Every copy's episode is lost: the next call must be Reset. The same errors,
+  // and FAILED_PRECONDITION when the server makes another number of copies.
+  absl::Status Reconnect() override;
 
   const v1::EnvSpec& spec() const { return spec_; }
+  // The server's handle; a new one after Reconnect.
   const std::string& handle() const { return handle_; }
 
  private:
   RemoteVectorEnv(std::shared_ptr<grpc::Channel> channel, VectorMakeOptions options,
-                  std::string handle, int num_envs, v1::EnvSpec spec, Space single_observation,
-                  Space single_action, Space observation, Space action);
+                  v1::MakeRequest make_request, std::string handle, int num_envs, v1::EnvSpec spec,
+                  Space single_observation, Space single_action, Space observation, Space action);
 
   absl::Status CheckOpen() const;
 
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::EnvService::Stub> stub_;
   VectorMakeOptions options_;
+  v1::MakeRequest make_request_;  // what Reconnect sends again
   std::string handle_;
   int num_envs_;
   v1::EnvSpec spec_;

@@ -79,10 +79,15 @@ class BoundSession {
                     std::chrono::milliseconds timeout);
   // Ends the stream, if one is open.
   void End() { stream_.reset(); }
+  // Ends the stream; the next call opens one for `handle` (an environment made again).
+  void Rebind(std::string handle) {
+    End();
+    handle_ = std::move(handle);
+  }
 
  private:
   v1::EnvService::Stub& stub_;
-  const std::string handle_;
+  std::string handle_;
   std::unique_ptr<SessionStream> stream_;
   bool bound_ = false;  // the open stream knows the handle
 };

@@ -1,5 +1,6 @@
 #include "client_cpp/unary_call.h"
 
+#include "common/status_macros.h"
 #include "wire/convert.h"
 
 namespace gymrpc::client {
@@ -8,6 +9,15 @@ std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::millisecond
   auto context = std::make_unique<grpc::ClientContext>();
   context->set_deadline(std::chrono::system_clock::now() + timeout);
   return context;
+}
+
+absl::StatusOr<v1::MakeResponse> CallMake(v1::EnvService::Stub& stub,
+                                          const v1::MakeRequest& request,
+                                          std::chrono::milliseconds timeout) {
+  v1::MakeResponse response;
+  RETURN_IF_ERROR(
+      wire::FromGrpcStatus(stub.Make(ContextWithTimeout(timeout).get(), request, &response)));
+  return response;
 }
 
 absl::Status CloseHandle(v1::EnvService::Stub& stub, const std::string& handle,

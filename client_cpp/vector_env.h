@@ -29,6 +29,11 @@ class VectorEnv {
                                                   const std::vector<bool>& mask) = 0;
   // One action per copy, stacked: shape (num_envs, *single action shape).
   virtual absl::StatusOr<VectorStepResult> Step(const Tensor& actions) = 0;
+  // As Env::Reconnect: makes the copies again after they were lost; every copy's episode is
+  // lost and the next call must be Reset. Unimplemented for copies that cannot be lost.
+  virtual absl::Status Reconnect() {
+    return absl::UnimplementedError("this vector environment cannot be made again");
+  }
 };
 
 }  // namespace gymrpc::client

@@ -1,5 +1,6 @@
 #include "common/tensor.h"
 
+#include <algorithm>
 #include <cassert>
 
 #include "absl/strings/str_cat.h"
@@ -66,6 +67,66 @@ absl::StatusOr<Tensor> StackTensors(const std::vector<Tensor>& rows) {
         return Tensor(first.dtype(), shape, std::move(values));
       },
       first.storage());
+}
+
+Tensor TensorRows(const Tensor& stacked, int64_t begin, int64_t end) {
+  std::vector<int64_t> shape = stacked.shape();
+  shape[0] = end - begin;
+  const int64_t k = NumElements({stacked.shape().begin() + 1, stacked.shape().end()});
+  return std::visit(
+      [&](const auto& values) {
+        using Values = std::decay_t<decltype(values)>;
+        return Tensor(stacked.dtype(), shape,
+                      Values(values.begin() + begin * k, values.begin() + end * k));
+      },
+      stacked.storage());
+}
+
+absl::StatusOr<Tensor> ConcatTensors(const std::vector<Tensor>& blocks) {
+  if (blocks.empty()) return absl::InvalidArgumentError("nothing to join");
+  const Tensor& first = blocks.front();
+  std::vector<int64_t> shape = first.shape();
+  if (shape.empty()) return absl::InvalidArgumentError("cannot join scalars: stack them");
+  shape[0] = 0;
+  for (const Tensor& block : blocks) {
+    if (block.dtype() != first.dtype() || block.shape().empty() ||
+        !std::equal(block.shape().begin() + 1, block.shape().end(), first.shape().begin() + 1,
+                    first.shape().end())) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("cannot join ", block.DebugString(), " to ", first.DebugString()));
+    }
+    shape[0] += block.shape()[0];
+  }
+  return std::visit(
+      [&](const auto& first_values) {
+        using Values = std::decay_t<decltype(first_values)>;
+        Values values;
+        values.reserve(static_cast<size_t>(NumElements(shape)));
+        for (const Tensor& block : blocks) {
+          const Values& v = std::get<Values>(block.storage());
+          values.insert(values.end(), v.begin(), v.end());
+        }
+        return Tensor(first.dtype(), shape, std::move(values));
+      },
+      first.storage());
+}
+
+Tensor ZeroTensor(DType dtype, std::vector<int64_t> shape) {
+  const auto n = static_cast<size_t>(NumElements(shape));
+  switch (dtype) {
+    case DType::kFloat32:
+      return Tensor(dtype, std::move(shape), std::vector<float>(n));
+    case DType::kFloat64:
+      return Tensor(dtype, std::move(shape), std::vector<double>(n));
+    case DType::kInt32:
+      return Tensor(dtype, std::move(shape), std::vector<int32_t>(n));
+    case DType::kInt64:
+      return Tensor(dtype, std::move(shape), std::vector<int64_t>(n));
+    case DType::kUint8:
+    case DType::kBool:
+      break;
+  }
+  return Tensor(dtype, std::move(shape), std::vector<uint8_t>(n));
 }
 
 int64_t NumElements(const std::vector<int64_t>& shape) {

@@ -72,6 +72,14 @@ class Tensor {
 Tensor TensorRow(const Tensor& stacked, int64_t i);
 // `rows` (one dtype and shape, at least one) stacked along a new first dimension.
 absl::StatusOr<Tensor> StackTensors(const std::vector<Tensor>& rows);
+// Rows [begin, end) of `stacked` (shape (N, *rest)), as a tensor of shape (end - begin, *rest);
+// 0 <= begin <= end <= N.
+Tensor TensorRows(const Tensor& stacked, int64_t begin, int64_t end);
+// `blocks` (one dtype, shapes (N_k, *rest) with one rest, at least one) joined along their
+// first dimension, into shape (sum of N_k, *rest).
+absl::StatusOr<Tensor> ConcatTensors(const std::vector<Tensor>& blocks);
+// Zeros (false for kBool) of `dtype` and `shape`.
+Tensor ZeroTensor(DType dtype, std::vector<int64_t> shape);
 
 // The number of elements of `shape` ({} -> 1).
 int64_t NumElements(const std::vector<int64_t>& shape);

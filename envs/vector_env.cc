@@ -27,24 +27,6 @@ absl::Status FirstError(const std::vector<absl::Status>& statuses) {
   return absl::OkStatus();
 }
 
-Tensor::Storage ZeroStorage(DType dtype, int64_t size) {
-  const auto n = static_cast<size_t>(size);
-  switch (dtype) {
-    case DType::kFloat32:
-      return std::vector<float>(n);
-    case DType::kFloat64:
-      return std::vector<double>(n);
-    case DType::kInt32:
-      return std::vector<int32_t>(n);
-    case DType::kInt64:
-      return std::vector<int64_t>(n);
-    case DType::kUint8:
-    case DType::kBool:
-      break;
-  }
-  return std::vector<uint8_t>(n);
-}
-
 }  // namespace
 
 // What a worker reports for its copy; gathered into the result afterwards, since the elements of
@@ -93,8 +75,8 @@ VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, AutoresetMode autor
       action_space_(std::move(action_space)),
       phases_(envs_.size(), Phase::kNeedsReset),
       observations_shape_(observation_space_.shape()),
-      observations_(ZeroStorage(single_observation_space().dtype(),
-                                NumElements(observation_space_.shape()))) {}
+      observations_(
+          ZeroTensor(single_observation_space().dtype(), observation_space_.shape()).storage()) {}
 
 absl::StatusOr<VectorResetResult> VectorEnv::Reset(std::optional<uint64_t> seed,
                                                    const Struct& options,

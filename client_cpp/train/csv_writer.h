@@ -3,6 +3,7 @@
 #ifndef GYMRPC_CLIENT_CPP_TRAIN_CSV_WRITER_H_
 #define GYMRPC_CLIENT_CPP_TRAIN_CSV_WRITER_H_
 
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -17,6 +18,12 @@ class CsvWriter {
   // Creates (or truncates) `path` and writes the header row.
   static absl::StatusOr<std::unique_ptr<CsvWriter>> Open(const std::string& path,
                                                          std::vector<std::string> columns);
+  // Goes on with a file that Open wrote: keeps its header and first `rows` rows (rows written
+  // after a checkpoint are dropped, atomically) and appends after them. NotFound without the
+  // file; FailedPrecondition when its header is not `columns`; DataLoss when it has fewer rows.
+  static absl::StatusOr<std::unique_ptr<CsvWriter>> Continue(const std::string& path,
+                                                             std::vector<std::string> columns,
+                                                             int64_t rows);
 
   // Writes one row; `values` must have one entry per column.
   absl::Status Write(const std::vector<std::string>& values);

@@ -46,27 +46,45 @@ absl::StatusOr<Evaluation> Evaluate(client::Env& env, agents::Agent& agent, int 
 absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, agents::Agent& agent,
                                      const LoopOptions& options) {
   ASSIGN_OR_RETURN(std::unique_ptr<TrainingRun> run, TrainingRun::Start(eval_env, agent, options));
-  std::optional<uint64_t> seed = options.seed;
+  const auto reconnect = [&env] { return env.Reconnect(); };
+  // Seeded when the environment is new: at the start, and after it was made again.
+  std::optional<uint64_t> seed = options.seed + run->steps();
   while (run->BudgetLeft()) {
-    ASSIGN_OR_RETURN(ResetResult reset, env.Reset(seed, {}));
+    absl::StatusOr<ResetResult> reset = env.Reset(seed, {});
+    if (!reset.ok()) {
+      RETURN_IF_ERROR(run->ReconnectAfter(reset.status(), reconnect));
+      seed = options.seed + run->steps();
+      continue;
+    }
     seed.reset();
-    Tensor observation = std::move(reset.observation);
+    Tensor observation = std::move(reset->observation);
     double episode_return = 0.0;
     int64_t length = 0;
     bool terminated = false;
+    bool lost = false;
     for (bool done = false; !done;) {
       Tensor action = agent.Act(observation, /*explore=*/true);
-      ASSIGN_OR_RETURN(StepResult step, env.Step(action));
-      episode_return += step.reward;
+      absl::StatusOr<StepResult> step = env.Step(action);
+      if (!step.ok()) {
+        run->DropEpisode();
+        RETURN_IF_ERROR(run->ReconnectAfter(step.status(), reconnect));
+        lost = true;
+        break;
+      }
+      episode_return += step->reward;
       ++length;
-      terminated = step.terminated;
-      done = step.terminated || step.truncated;
-      agent.Observe({std::move(observation), std::move(action), step.reward, step.observation,
-                     step.terminated, step.truncated});
-      observation = std::move(step.observation);
+      terminated = step->terminated;
+      done = step->terminated || step->truncated;
+      agent.Observe({std::move(observation), std::move(action), step->reward, step->observation,
+                     step->terminated, step->truncated});
+      observation = std::move(step->observation);
       RETURN_IF_ERROR(run->CountStep());
       // A step budget may end the run mid-episode; the episode is logged as cut short.
       if (run->MustStopNow()) done = true;
+    }
+    if (lost) {
+      seed = options.seed + run->steps();
+      continue;
     }
     RETURN_IF_ERROR(run->EndEpisode(episode_return, length, terminated));
   }

@@ -1,5 +1,6 @@
 #include "client_cpp/train/vector_loop.h"
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -37,31 +38,52 @@ absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env&
   }
   ASSIGN_OR_RETURN(std::unique_ptr<TrainingRun> run, TrainingRun::Start(eval_env, agent, options));
   const int n = envs.num_envs();
-  ASSIGN_OR_RETURN(VectorResetResult reset, envs.Reset(options.seed, {}, {}));
-  std::vector<Tensor> observations;
-  for (int i = 0; i < n; ++i) observations.push_back(TensorRow(reset.observations, i));
+  const auto reconnect = [&envs] { return envs.Reconnect(); };
+  std::vector<Tensor> observations(n);
   std::vector<double> returns(n, 0.0);
   std::vector<int64_t> lengths(n, 0);
   std::vector<Tensor> actions(n);
+  // The copies are new (at the start, and after they were made again): a seeded reset.
+  bool fresh = true;
   while (run->BudgetLeft()) {
+    if (fresh) {
+      absl::StatusOr<VectorResetResult> reset = envs.Reset(options.seed + run->steps(), {}, {});
+      if (!reset.ok()) {
+        RETURN_IF_ERROR(run->ReconnectAfter(reset.status(), reconnect));
+        continue;
+      }
+      for (int i = 0; i < n; ++i) observations[i] = TensorRow(reset->observations, i);
+      std::fill(returns.begin(), returns.end(), 0.0);
+      std::fill(lengths.begin(), lengths.end(), 0);
+      fresh = false;
+    }
     for (int i = 0; i < n; ++i) actions[i] = agent.Act(observations[i], /*explore=*/true);
     ASSIGN_OR_RETURN(Tensor batch, StackTensors(actions));
-    ASSIGN_OR_RETURN(VectorStepResult step, envs.Step(batch));
+    absl::StatusOr<VectorStepResult> step = envs.Step(batch);
+    if (!step.ok()) {
+      // Every copy's episode in flight is lost with them.
+      for (int i = 0; i < n; ++i) {
+        if (lengths[i] > 0) run->DropEpisode();
+      }
+      RETURN_IF_ERROR(run->ReconnectAfter(step.status(), reconnect));
+      fresh = true;
+      continue;
+    }
     for (int i = 0; i < n && run->BudgetLeft(); ++i) {
-      Tensor next = TensorRow(step.observations, i);
-      const bool ended = step.terminated[i] || step.truncated[i];
+      Tensor next = TensorRow(step->observations, i);
+      const bool ended = step->terminated[i] || step->truncated[i];
       Tensor transition_next = next;
       if (ended) {
-        ASSIGN_OR_RETURN(transition_next, FinalObservation(step.infos[i], next, i));
+        ASSIGN_OR_RETURN(transition_next, FinalObservation(step->infos[i], next, i));
       }
-      returns[i] += step.rewards[i];
+      returns[i] += step->rewards[i];
       ++lengths[i];
-      agent.Observe({std::move(observations[i]), std::move(actions[i]), step.rewards[i],
-                     std::move(transition_next), step.terminated[i], step.truncated[i]});
+      agent.Observe({std::move(observations[i]), std::move(actions[i]), step->rewards[i],
+                     std::move(transition_next), step->terminated[i], step->truncated[i]});
       observations[i] = std::move(next);
       RETURN_IF_ERROR(run->CountStep());
       if (ended) {
-        RETURN_IF_ERROR(run->EndEpisode(returns[i], lengths[i], step.terminated[i]));
+        RETURN_IF_ERROR(run->EndEpisode(returns[i], lengths[i], step->terminated[i]));
         returns[i] = 0.0;
         lengths[i] = 0;
       }

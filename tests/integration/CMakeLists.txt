@@ -18,6 +18,13 @@ gymrpc_add_test(NAME client_faults_test SOURCES client_faults_test.cc
 target_compile_definitions(client_faults_test
                            PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
 add_dependencies(client_faults_test gymrpc-train)
+gymrpc_add_test(NAME reconnect_test SOURCES reconnect_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
+gymrpc_add_test(NAME training_faults_test SOURCES training_faults_test.cc
+                LIBS gymrpc_train gymrpc_server_process)
+target_compile_definitions(training_faults_test
+                           PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
+add_dependencies(training_faults_test gymrpc-train)
 gymrpc_add_test(NAME server_memory_test SOURCES server_memory_test.cc
                 LIBS gymrpc_client gymrpc_server_process gymrpc_bench_support)
 gymrpc_add_test(NAME error_matrix_test SOURCES error_matrix_test.cc
@@ -35,6 +42,11 @@ gymrpc_add_test(NAME server_lifecycle_test SOURCES server_lifecycle_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 
 target_link_libraries(server_lifecycle_test PRIVATE grpc_service_protos)
+gymrpc_add_test(NAME multi_server_vector_env_test SOURCES multi_server_vector_env_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
+target_compile_definitions(multi_server_vector_env_test
+                           PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
+add_dependencies(multi_server_vector_env_test gymrpc-train)
 
 # The agents' learning targets, over the wire (ctest -L learning).
 add_executable(learning_test learning_test.cc)

@@ -11,10 +11,10 @@
 
 namespace gymrpc::testing {
 
-// Runs args[0] with `args`, its stdout on `stdout_fd` when that is not -1. The child is killed
-// (SIGKILL) when the thread that spawned it ends, so spawn from the test's own thread. Returns
-// the child's pid, or -1 if it could not be started.
-pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd = -1);
+// Runs args[0] with `args`, its stdout on `stdout_fd` and its stderr on `stderr_fd` when they
+// are not -1. The child is killed (SIGKILL) when the thread that spawned it ends, so spawn from
+// the test's own thread. Returns the child's pid, or -1 if it could not be started.
+pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd = -1, int stderr_fd = -1);
 
 }  // namespace gymrpc::testing
 

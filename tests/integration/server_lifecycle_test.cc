@@ -12,25 +12,19 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/integration/start_server.h"
 
 namespace gymrpc::client {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::unique_ptr<testing::ServerProcess> StartOrDie(std::vector<std::string> flags = {}) {
-  absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-      testing::ServerProcess::Start(std::move(flags));
-  EXPECT_TRUE(server.ok()) << server.status();
-  return server.ok() ? std::move(*server) : nullptr;
-}
-
 std::shared_ptr<grpc::Channel> ChannelTo(const testing::ServerProcess& server) {
   return grpc::CreateChannel(server.target(), grpc::InsecureChannelCredentials());
 }
 
 TEST(ServerLifecycleTest, ReportsTheRealPortAndServesHealth) {
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  std::unique_ptr<testing::ServerProcess> server = testing::StartServerOrFail();
   ASSERT_NE(server, nullptr);
   EXPECT_THAT(server->target(), ::testing::MatchesRegex("127\\.0\\.0\\.1:[1-9][0-9]*"));
   auto health = grpc::health::v1::Health::NewStub(ChannelTo(*server));
@@ -42,7 +36,7 @@ TEST(ServerLifecycleTest, ReportsTheRealPortAndServesHealth) {
 }
 
 TEST(ServerLifecycleTest, HealthNamesTheServicesItKnows) {
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  std::unique_ptr<testing::ServerProcess> server = testing::StartServerOrFail();
   ASSERT_NE(server, nullptr);
   auto health = grpc::health::v1::Health::NewStub(ChannelTo(*server));
   grpc::ClientContext context;
@@ -60,7 +54,8 @@ TEST(ServerLifecycleTest, HealthNamesTheServicesItKnows) {
 
 TEST(ServerLifecycleTest, HealthSaysNotServingWhileDraining) {
   // A drain long enough to be seen; the Watch stream says when it starts.
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie({"--drain_seconds=5"});
+  std::unique_ptr<testing::ServerProcess> server =
+      testing::StartServerOrFail({"--drain_seconds=5"});
   ASSERT_NE(server, nullptr);
   auto health = grpc::health::v1::Health::NewStub(ChannelTo(*server));
   grpc::ClientContext watch_context;
@@ -86,7 +81,7 @@ TEST(ServerLifecycleTest, HealthSaysNotServingWhileDraining) {
 }
 
 TEST(ServerLifecycleTest, ReflectionListsTheService) {
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  std::unique_ptr<testing::ServerProcess> server = testing::StartServerOrFail();
   ASSERT_NE(server, nullptr);
   auto reflection = grpc::reflection::v1alpha::ServerReflection::NewStub(ChannelTo(*server));
   grpc::ClientContext context;
@@ -106,7 +101,8 @@ TEST(ServerLifecycleTest, ReflectionListsTheService) {
 }
 
 TEST(ServerLifecycleTest, IdleEnvironmentsAreClosedAfterTheTimeoutNotBefore) {
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie({"--idle_timeout_seconds=2"});
+  std::unique_ptr<testing::ServerProcess> server =
+      testing::StartServerOrFail({"--idle_timeout_seconds=2"});
   ASSERT_NE(server, nullptr);
   std::unique_ptr<RemoteEnv> kept = *RemoteEnv::Make(ChannelTo(*server), "Taxi-v3");
   std::unique_ptr<RemoteEnv> left = *RemoteEnv::Make(ChannelTo(*server), "Taxi-v3");
@@ -124,7 +120,7 @@ TEST(ServerLifecycleTest, IdleEnvironmentsAreClosedAfterTheTimeoutNotBefore) {
 class SigtermTest : public ::testing::TestWithParam<bool> {};
 
 TEST_P(SigtermTest, SigtermDrainsAndExitsZero) {
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  std::unique_ptr<testing::ServerProcess> server = testing::StartServerOrFail();
   ASSERT_NE(server, nullptr);
   std::shared_ptr<grpc::Channel> channel = ChannelTo(*server);
   std::unique_ptr<RemoteEnv> env =
@@ -164,7 +160,7 @@ TEST(ServerLifecycleTest, AnIdleSessionStreamIsEndedByTheDrain) {
   // Without the drain ending it, an idle stream would last until the shutdown grace ran out
   // and then end CANCELLED.
   std::unique_ptr<testing::ServerProcess> server =
-      StartOrDie({"--drain_seconds=0", "--shutdown_grace_seconds=60"});
+      testing::StartServerOrFail({"--drain_seconds=0", "--shutdown_grace_seconds=60"});
   ASSERT_NE(server, nullptr);
   std::shared_ptr<grpc::Channel> channel = ChannelTo(*server);
   std::unique_ptr<RemoteEnv> env = *RemoteEnv::Make(channel, "Taxi-v3");
@@ -182,7 +178,7 @@ TEST(ServerLifecycleTest, AnIdleSessionStreamIsEndedByTheDrain) {
 
 TEST(ServerLifecycleTest, BadFlagsAndBusyPortsFailToStart) {
   EXPECT_FALSE(testing::ServerProcess::Start({"--max_envs=0"}).ok());
-  std::unique_ptr<testing::ServerProcess> server = StartOrDie();
+  std::unique_ptr<testing::ServerProcess> server = testing::StartServerOrFail();
   ASSERT_NE(server, nullptr);
   const std::string port = server->target().substr(server->target().rfind(':') + 1);
   EXPECT_FALSE(testing::ServerProcess::Start({"--port=" + port}).ok());

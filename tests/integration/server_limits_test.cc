@@ -16,6 +16,7 @@
 #include "client_cpp/remote_vector_env.h"
 #include "client_cpp/session_stream.h"
 #include "tests/integration/server_process.h"
+#include "tests/integration/start_server.h"
 #include "tests/scratch_dir.h"
 
 namespace gymrpc::client {
@@ -26,19 +27,12 @@ using ::testing::HasSubstr;
 constexpr char kAlice[] = "alice-0123456789abcdef0123456789";
 constexpr char kBob[] = "bob-0123456789abcdef0123456789ab";
 
-std::unique_ptr<testing::ServerProcess> StartOrDie(std::vector<std::string> flags) {
-  absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-      testing::ServerProcess::Start(std::move(flags));
-  EXPECT_TRUE(server.ok()) << server.status();
-  return server.ok() ? std::move(*server) : nullptr;
-}
-
 TEST(ServerLimitsTest, EachTokenHoldsAtMostItsShareOfEnvironments) {
   const testing::ScratchDir dir("gymrpc_limits_test");
   const std::string tokens = dir.Path("tokens");
   std::ofstream(tokens) << kAlice << "\n" << kBob << "\n";
   std::unique_ptr<testing::ServerProcess> server =
-      StartOrDie({"--auth_token_file=" + tokens, "--max_envs_per_client=2"});
+      testing::StartServerOrFail({"--auth_token_file=" + tokens, "--max_envs_per_client=2"});
   ASSERT_NE(server, nullptr);
   auto alice = MakeChannel(server->target(), {.auth_token = kAlice});
   auto bob = MakeChannel(server->target(), {.auth_token = kBob});
@@ -60,8 +54,8 @@ TEST(ServerLimitsTest, EachTokenHoldsAtMostItsShareOfEnvironments) {
 }
 
 TEST(ServerLimitsTest, VectorCopiesOpenStreamsAndRequestSizeAreBounded) {
-  std::unique_ptr<testing::ServerProcess> server =
-      StartOrDie({"--max_vector_copies=8", "--max_streams=2", "--max_message_bytes=4096"});
+  std::unique_ptr<testing::ServerProcess> server = testing::StartServerOrFail(
+      {"--max_vector_copies=8", "--max_streams=2", "--max_message_bytes=4096"});
   ASSERT_NE(server, nullptr);
   auto channel = MakeChannel(server->target());
 

@@ -10,16 +10,18 @@
 #include <cstdio>
 
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "tests/integration/child_process.h"
 
 namespace gymrpc::testing {
 
-absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
-    std::vector<std::string> flags) {
+absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(std::vector<std::string> flags,
+                                                                    int port) {
   int out[2];
   if (pipe2(out, O_CLOEXEC) != 0) return absl::InternalError("pipe failed");
-  std::vector<std::string> args = {GYMRPC_SERVER_PATH, "--host=127.0.0.1", "--port=0"};
+  std::vector<std::string> args = {GYMRPC_SERVER_PATH, "--host=127.0.0.1",
+                                   absl::StrCat("--port=", port)};
   args.insert(args.end(), flags.begin(), flags.end());
   const pid_t pid = SpawnChild(args, out[1]);
   close(out[1]);
@@ -36,8 +38,10 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
     if (const size_t end = output.find('\n'); end != std::string::npos) {
       const std::string line = output.substr(0, end);
       if (!absl::StartsWith(line, kPrefix)) break;
-      return std::unique_ptr<ServerProcess>(
-          new ServerProcess(pid, out[0], line.substr(sizeof(kPrefix) - 1)));
+      const std::string target = line.substr(sizeof(kPrefix) - 1);
+      int listening_port = 0;
+      if (!absl::SimpleAtoi(target.substr(target.rfind(':') + 1), &listening_port)) break;
+      return std::unique_ptr<ServerProcess>(new ServerProcess(pid, out[0], target, listening_port));
     }
     pollfd fd{out[0], POLLIN, 0};
     if (poll(&fd, 1, 100) <= 0) continue;
@@ -53,10 +57,14 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
       absl::StrCat("the server did not report listening; it printed: ", output));
 }
 
-int ServerProcess::Stop() {
+int ServerProcess::Stop() { return End(SIGTERM); }
+
+void ServerProcess::Kill() { End(SIGKILL); }
+
+int ServerProcess::End(int signal) {
   if (stopped_) return exit_code_;
   stopped_ = true;
-  kill(pid_, SIGTERM);
+  kill(pid_, signal);
   int status = 0;
   waitpid(pid_, &status, 0);
   exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);

@@ -5,83 +5,22 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/tensorboard/event_reader.h"
 #include "client_cpp/train/kwargs_flag.h"
 #include "client_cpp/train/loop.h"
+#include "tests/log_files.h"
 #include "tests/scratch_dir.h"
+#include "tests/unit/train_doubles.h"
 
 namespace gymrpc::train {
 namespace {
 
-// A corridor of `length` cells: action 1 moves right (+1 reward at the end, terminated),
-// action 0 stays (0 reward). Truncated after `limit` steps. The start cell is the seed modulo 2,
-// so evaluation seeds are visible in the returns.
-class Corridor : public client::Env {
- public:
-  Corridor(int length, int limit) : length_(length), limit_(limit) {}
-  const Space& observation_space() const override { return observation_space_; }
-  const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct&) override {
-    seeds.push_back(seed);
-    position_ = seed ? static_cast<int64_t>(*seed % 2) : 0;
-    steps_ = 0;
-    return ResetResult{Tensor::Scalar(position_), {}};
-  }
-  absl::StatusOr<StepResult> Step(const Tensor& action) override {
-    ++steps_;
-    position_ += action.AsInt64(0);
-    const bool at_end = position_ >= length_ - 1;
-    return StepResult{Tensor::Scalar(position_), at_end ? 1.0 : 0.0, at_end, steps_ >= limit_, {}};
-  }
-  absl::StatusOr<RenderFrame> Render() override { return RenderFrame(std::string()); }
-  absl::Status Close() override { return absl::OkStatus(); }
-
-  std::vector<std::optional<uint64_t>> seeds;
-
- private:
-  int length_;
-  int limit_;
-  int64_t position_ = 0;
-  int steps_ = 0;
-  Space observation_space_ = Space::Discrete(100);
-  Space action_space_ = Space::Discrete(2);
-};
-
-// Moves right while its "skill" lasts: good for the first `good_episodes` training episodes,
-// then it only stays. Save/Load keep the skill, so the loop's best-policy keeping shows.
-class FadingAgent : public agents::Agent {
- public:
-  explicit FadingAgent(int good_episodes) : good_episodes_(good_episodes) {}
-  Tensor Act(const Tensor&, bool) override { return Tensor::Scalar(int64_t{skilled_ ? 1 : 0}); }
-  void Observe(const agents::Experience& experience) override { experiences.push_back(experience); }
-  void EndEpisode() override {
-    if (++episodes_ >= good_episodes_) skilled_ = false;
-  }
-  std::map<std::string, double> Metrics() const override { return {{"skill", skilled_ ? 1 : 0}}; }
-  absl::Status Save(const std::string& path) const override {
-    std::ofstream(path) << skilled_;
-    return absl::OkStatus();
-  }
-  absl::Status Load(const std::string& path) override {
-    std::ifstream(path) >> skilled_;
-    return absl::OkStatus();
-  }
-
-  std::vector<agents::Experience> experiences;
-
- private:
-  int good_episodes_;
-  int episodes_ = 0;
-  bool skilled_ = true;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::stringstream contents;
-  contents << std::ifstream(path).rdbuf();
-  return contents.str();
-}
+using testing::Corridor;
+using testing::FadingAgent;
 
 TEST(TrainLoopTest, AnEpisodeBudgetRunsThatManyEpisodesSeededOnce) {
   Corridor env(4, 10);
@@ -139,14 +78,54 @@ TEST(TrainLoopTest, TheBestEvaluatedPolicyIsKeptAndLogged) {
   EXPECT_EQ(result->best_eval_mean_return, 1.0);
   // The last policy is useless, but the kept one reaches the end.
   EXPECT_EQ(result->final_evaluation.mean_return, 1.0);
-  const std::string episodes = ReadFile(out + "/episodes.csv");
+  const std::string episodes = testing::ReadFile(out + "/episodes.csv");
   EXPECT_THAT(episodes, ::testing::StartsWith(
                             "episode,total_steps,length,return,terminated,wall_seconds,skill\n"));
   EXPECT_EQ(std::count(episodes.begin(), episodes.end(), '\n'), 9);
-  const std::string eval = ReadFile(out + "/eval.csv");
+  const std::string eval = testing::ReadFile(out + "/eval.csv");
   EXPECT_EQ(std::count(eval.begin(), eval.end(), '\n'), 5);  // Header and 4 evaluations.
   EXPECT_TRUE(std::filesystem::exists(out + "/policy"));
   EXPECT_TRUE(std::filesystem::exists(out + "/best_policy"));
+}
+
+TEST(TrainLoopTest, TensorBoardEventsFollowTheEpisodesAndEvaluations) {
+  const testing::ScratchDir scratch("gymrpc_train_loop_test");
+  const std::string out = scratch.dir().string();
+  Corridor env(4, 10);
+  Corridor eval_env(4, 10);
+  FadingAgent agent(3);
+  absl::StatusOr<TrainingResult> result = Train(env, eval_env, agent,
+                                                {.max_episodes = 8,
+                                                 .eval_every_episodes = 2,
+                                                 .eval_episodes = 2,
+                                                 .out_dir = out,
+                                                 .tensorboard = true});
+  ASSERT_TRUE(result.ok()) << result.status();
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/tensorboard")) {
+    files.push_back(entry.path());
+  }
+  ASSERT_EQ(files.size(), 1u);
+  absl::StatusOr<std::vector<tensorboard::Event>> events =
+      tensorboard::ReadEventFile(files[0].string());
+  ASSERT_TRUE(events.ok()) << events.status();
+  std::map<std::string, std::vector<std::pair<int64_t, float>>> series;
+  for (const tensorboard::Event& event : *events) {
+    for (const auto& value : event.summary().value()) {
+      series[value.tag()].emplace_back(event.step(), value.simple_value());
+    }
+  }
+  // One point per episode, at the step it ended, with its return; one per evaluation.
+  ASSERT_EQ(series["train/episode_return"].size(), 8u);
+  for (size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(series["train/episode_return"][i].second, result->episode_returns[i]) << i;
+  }
+  EXPECT_EQ(series["train/skill"].size(), 8u);  // The agent's metric.
+  ASSERT_EQ(series["eval/mean_return"].size(), 4u);
+  EXPECT_EQ(series["eval/mean_return"][0].second, 1.0f);  // Still skilled at episode 2.
+  EXPECT_EQ(series["eval/mean_return"][3].second, 0.0f);  // Useless by episode 8.
+  EXPECT_EQ(series["eval/mean_return"][3].first, result->steps);
+  EXPECT_LT(series["train/episode_length"][0].first, series["train/episode_length"][7].first);
 }
 
 TEST(TrainLoopTest, TrainingStopsOnceAnEvaluationReachesTheThreshold) {
