@@ -5,8 +5,9 @@ The examples are the first code a user runs, so they are tested as a user
 runs them: as programs, by exit code and output. Run by CTest
 (tests/interop/CMakeLists.txt), which sets GYMRPC_SERVER, GYMRPC_CPP_EXAMPLE
 (build/examples/random_agent), GYMRPC_PY_EXAMPLE (examples/random_agent.py),
-one variable for each of the other examples and for gymrpc-train, and
-PYTHONPATH (the generated stubs, which the Python agent inherits).
+GYMRPC_PY_Q_LEARNING_EXAMPLE (examples/q_learning_taxi.py), one variable for
+each of the other examples and for gymrpc-train, and PYTHONPATH (the built
+Python client, which the Python examples inherit).
 """
 
 import itertools
@@ -24,6 +25,9 @@ import unittest
 from taxi_interop_test import ServerProcess, path_from_env
 
 EXAMPLE_TIMEOUT_SECONDS = 60
+# The Python Q-learning example's whole default budget: about 25 s alone on
+# the 2-core machine, 76,000 steps over the wire.
+PYTHON_TRAINING_TIMEOUT_SECONDS = 180
 SEED = 7
 # One 5x5 Taxi frame: the top border, five rows of the map, the bottom border.
 TAXI_FRAME = re.compile(r"^\+-{9}\+\n(?:\|.*\|\n){5}\+-{9}\+$", re.MULTILINE)
@@ -45,6 +49,8 @@ class ExamplesTest(unittest.TestCase):
         cls.cpp_agent = [path_from_env("GYMRPC_CPP_EXAMPLE")]
         # The interpreter running this test is the one with grpc and numpy.
         cls.python_agent = [sys.executable, path_from_env("GYMRPC_PY_EXAMPLE")]
+        cls.python_q_learning_taxi = [
+            sys.executable, path_from_env("GYMRPC_PY_Q_LEARNING_EXAMPLE")]
         cls.renderer = [path_from_env("GYMRPC_RENDER_EXAMPLE")]
         cls.pid_baseline = [path_from_env("GYMRPC_PID_EXAMPLE")]
         cls.train = [path_from_env("GYMRPC_TRAIN")]
@@ -64,11 +70,10 @@ class ExamplesTest(unittest.TestCase):
             raise AssertionError(f"gymrpc-server exited with {exit_code} on "
                                  "SIGTERM, not 0")
 
-    def run_agent(self, agent, *flags):
+    def run_agent(self, agent, *flags, timeout=EXAMPLE_TIMEOUT_SECONDS):
         """Runs an agent with `flags`, bounded, and returns its result."""
         return subprocess.run(agent + list(flags), capture_output=True,
-                              text=True, timeout=EXAMPLE_TIMEOUT_SECONDS,
-                              check=False)
+                              text=True, timeout=timeout, check=False)
 
     def play(self, agent):
         """Plays the seeded episode with an agent; returns its stdout."""
@@ -253,6 +258,28 @@ class ExamplesTest(unittest.TestCase):
             result.stdout,
             r"^trained 300 episodes \(\d+ steps\); greedy mean return "
             r"-?\d+(\.\d+)? over 100 fresh episodes$")
+
+    def test_python_q_learning_taxi_learns_over_the_wire(self):
+        result = self.run_agent(self.python_q_learning_taxi,
+                                f"--target={self.server.target}",
+                                timeout=PYTHON_TRAINING_TIMEOUT_SECONDS)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        trained = TRAINED.search(result.stdout)
+        self.assertIsNotNone(trained, result.stdout)
+        episodes, steps, mean_return, fresh = trained.groups()
+        self.assertEqual((int(episodes), int(fresh)), (2000, 100))
+        # Taxi's optimum averages 7.9 over its start states; one start the
+        # greedy policy cannot finish costs 2 of the mean (200 steps of -1).
+        self.assertGreaterEqual(float(mean_return), 7.0, result.stdout)
+        self.assertLessEqual(float(mean_return), 8.5, result.stdout)
+        curve = [float(value) for value in re.findall(
+            rf"^episodes +\d+-\d+ +mean return +({NUMBER}),", result.stdout,
+            re.MULTILINE)]
+        self.assertEqual(len(curve), 10, result.stdout)
+        # From random walks to deliveries: the curve climbs.
+        self.assertLess(curve[0], -100)
+        self.assertGreater(curve[-1], 5)
+        self.assertGreater(int(steps), 2000 * 10)
 
     def test_value_iteration_prints_the_notes_table_and_reaches_the_goal(self):
         result = self.run_agent(self.value_iteration,

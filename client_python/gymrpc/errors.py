@@ -1,0 +1,97 @@
+"""The exceptions of the Python client: a gRPC status as a Python exception.
+
+A failed call raises `Error` (or the subclass for its status code), which keeps the code and the
+server's message, so code can branch on `error.code` as a C++ caller branches on a Status, and
+a person reading the traceback sees what was called, on which server, and what to do next.
+"""
+
+from __future__ import annotations
+
+import grpc
+
+
+class Error(Exception):
+    """A call to a gymrpc-server failed.
+
+    Attributes:
+        code: the gRPC status code (`grpc.StatusCode.NOT_FOUND`, ...).
+        details: the server's message, unchanged (for a refused call it names the problem and
+            what is allowed).
+    """
+
+    def __init__(self, code: grpc.StatusCode, details: str, message: str | None = None):
+        super().__init__(message if message is not None else f"{code.name}: {details}")
+        self.code = code
+        self.details = details
+
+
+class NotFoundError(Error):
+    """NOT_FOUND: an unknown environment id, or an unknown, closed or reaped handle."""
+
+
+class InvalidArgumentError(Error):
+    """INVALID_ARGUMENT: bad kwargs or options, or an action outside the action space."""
+
+
+class FailedPreconditionError(Error):
+    """FAILED_PRECONDITION: a call out of order (step before reset, after the episode ended)."""
+
+
+class ResourceExhaustedError(Error):
+    """RESOURCE_EXHAUSTED: a server limit (environments, copies, streams, message size)."""
+
+
+class UnavailableError(Error):
+    """UNAVAILABLE: the server cannot be reached, or is shutting down."""
+
+
+class DeadlineExceededError(Error):
+    """DEADLINE_EXCEEDED: no answer within the call's timeout."""
+
+
+class UnauthenticatedError(Error):
+    """UNAUTHENTICATED: the server wants a token and the call carried none of its tokens."""
+
+
+class PermissionDeniedError(Error):
+    """PERMISSION_DENIED: the environment was made with another token or certificate."""
+
+
+_CLASSES = {
+    grpc.StatusCode.NOT_FOUND: NotFoundError,
+    grpc.StatusCode.INVALID_ARGUMENT: InvalidArgumentError,
+    grpc.StatusCode.FAILED_PRECONDITION: FailedPreconditionError,
+    grpc.StatusCode.RESOURCE_EXHAUSTED: ResourceExhaustedError,
+    grpc.StatusCode.UNAVAILABLE: UnavailableError,
+    grpc.StatusCode.DEADLINE_EXCEEDED: DeadlineExceededError,
+    grpc.StatusCode.UNAUTHENTICATED: UnauthenticatedError,
+    grpc.StatusCode.PERMISSION_DENIED: PermissionDeniedError,
+}
+
+
+def _hint(code: grpc.StatusCode, target: str, timeout: float) -> str:
+    """What the caller can do about `code`, for the codes whose cause is on the client's side.
+
+    The server's own messages already say what was wrong with a request; these codes come from
+    the connection, where only the client knows its settings.
+    """
+    if code == grpc.StatusCode.UNAVAILABLE:
+        return (f" (is a gymrpc-server listening on {target}, with the TLS settings this client "
+                "uses? scripts/run starts one)")
+    if code == grpc.StatusCode.DEADLINE_EXCEEDED:
+        return f" (no answer within {timeout:g} s; pass a larger timeout= for slow calls)"
+    if code == grpc.StatusCode.UNAUTHENTICATED:
+        return " (pass token=, one of the tokens of the server's --auth_token_file)"
+    return ""
+
+
+def make_error(code: grpc.StatusCode, details: str, call: str, target: str,
+               timeout: float) -> Error:
+    """Returns the exception for `call` (e.g. "Step on Taxi-v3") failing with code and details."""
+    message = f"{call} at {target} failed: {code.name}: {details}{_hint(code, target, timeout)}"
+    return _CLASSES.get(code, Error)(code, details, message)
+
+
+def from_rpc_error(error: grpc.RpcError, call: str, target: str, timeout: float) -> Error:
+    """Returns the exception for a grpc.RpcError that `call` raised."""
+    return make_error(error.code(), error.details() or "", call, target, timeout)

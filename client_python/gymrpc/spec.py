@@ -1,0 +1,80 @@
+"""EnvSpec: what the server says an environment is, shaped like gymnasium's EnvSpec.
+
+The fields Gymnasium's EnvSpec has (id, reward_threshold, max_episode_steps, kwargs, ...) keep
+their names and meaning, so code and wrappers that read `env.spec` work unchanged; the server's
+extra facts (description, render modes, the kwargs it accepts, whether it publishes a transition
+model) follow them. Not frozen, because Gymnasium's wrappers copy a spec and add to
+`additional_wrappers`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from gymrpc import structs
+from gymrpc.v1 import env_service_pb2
+
+
+@dataclasses.dataclass
+class KwargSpec:
+    """One keyword argument the environment accepts at make time."""
+
+    name: str
+    # "bool", "int", "double", "string", "double_list" or "string_list".
+    type: str
+    default: Any
+    description: str
+    # For strings, the allowed values; empty means any string.
+    choices: tuple[str, ...] = ()
+    # For numbers, the inclusive bounds of each value, when bounded.
+    min: float | None = None
+    max: float | None = None
+
+    @classmethod
+    def from_proto(cls, message: env_service_pb2.KwargSpec) -> KwargSpec:
+        type_name = env_service_pb2.KwargType.Name(message.type)
+        return cls(name=message.name, type=type_name.removeprefix("KWARG_TYPE_").lower(),
+                   default=structs.from_value(message.default_value),
+                   description=message.description, choices=tuple(message.choices),
+                   min=message.min if message.HasField("min") else None,
+                   max=message.max if message.HasField("max") else None)
+
+
+@dataclasses.dataclass
+class EnvSpec:
+    """An environment's spec as made (its spaces are the environment's own attributes)."""
+
+    id: str
+    entry_point: str | None = None
+    reward_threshold: float | None = None
+    nondeterministic: bool = False
+    # The time limit in steps (the override given at make time, if any); None: no limit.
+    max_episode_steps: int | None = None
+    order_enforce: bool = True
+    disable_env_checker: bool = True
+    # The kwargs the environment was made with (the defaults fill in the rest).
+    kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
+    additional_wrappers: tuple[Any, ...] = ()
+    vector_entry_point: str | None = None
+    # gymrpc's own: a paragraph on the environment, the render modes make accepts, every kwarg
+    # accepted with its type, default and meaning, and whether `env.P` answers.
+    description: str = ""
+    render_modes: tuple[str, ...] = ()
+    accepted_kwargs: tuple[KwargSpec, ...] = ()
+    has_transition_model: bool = False
+
+    @classmethod
+    def from_proto(cls, message: env_service_pb2.EnvSpec,
+                   kwargs: dict[str, Any] | None = None) -> EnvSpec:
+        return cls(
+            id=message.id,
+            reward_threshold=(message.reward_threshold
+                              if message.HasField("reward_threshold") else None),
+            max_episode_steps=(message.max_episode_steps
+                               if message.HasField("max_episode_steps") else None),
+            kwargs=dict(kwargs or {}),
+            description=message.description,
+            render_modes=tuple(message.render_modes),
+            accepted_kwargs=tuple(KwargSpec.from_proto(kwarg) for kwarg in message.kwargs),
+            has_transition_model=message.has_transition_model)

@@ -1,0 +1,227 @@
+"""RemoteVectorEnv: num_envs copies of an environment on a gymrpc-server, with Gymnasium's
+VectorEnv API (gymnasium.make_vec(env_id, num_envs, vectorization_mode="sync") over the wire).
+
+    envs = gymrpc.make_vec("CartPole-v1", num_envs=8, target="127.0.0.1:50051")
+    observations, infos = envs.reset(seed=0)        # copy i reset with seed 0 + i; (8, 4)
+    observations, rewards, terminations, truncations, infos = envs.step(
+        envs.action_space.sample())
+
+The copies step together in one VectorStep call, in parallel on the server, and observations
+travel packed as one tensor. Infos are batched as Gymnasium batches them (vector_info.py). The
+copies do not render.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import grpc
+import numpy as np
+
+from gymrpc import base, compat, errors, space_proto, structs, tensors, vector_info
+from gymrpc.connection import DEFAULT_TARGET, Connection
+from gymrpc.remote_env import check_seed, connect, make_kwargs
+from gymrpc.spec import EnvSpec
+from gymrpc.v1 import env_service_pb2
+
+_WIRE_AUTORESET = {
+    "NextStep": env_service_pb2.AUTORESET_MODE_NEXT_STEP,
+    "SameStep": env_service_pb2.AUTORESET_MODE_SAME_STEP,
+    "Disabled": env_service_pb2.AUTORESET_MODE_DISABLED,
+}
+
+
+def to_autoreset_mode(mode: Any) -> Any:
+    """Returns `mode` as a member of compat.AutoresetMode (Gymnasium's when it has one).
+
+    Takes a member of Gymnasium's or gymrpc's AutoresetMode, its value ("SameStep") or its
+    name ("SAME_STEP", "same_step").
+    """
+    value = getattr(mode, "value", mode)
+    for member in compat.AutoresetMode:
+        if value == member.value or (isinstance(value, str)
+                                     and value.upper() == member.name):
+            return member
+    raise ValueError(f"autoreset_mode is one of "
+                     f"{', '.join(member.name for member in base.AutoresetMode)}, not {mode!r}")
+
+
+class RemoteVectorEnv(compat.VectorEnv):
+    """num_envs copies of `env_id` made on a gymrpc-server, reset and stepped together.
+
+    Args:
+        env_id: the environment, e.g. "CartPole-v1".
+        num_envs: the number of copies (at most the server's --max_vector_copies).
+        target: the server's host:port, or a Connection to share.
+        max_episode_steps: overrides every copy's time limit when given.
+        autoreset_mode: what an ended copy does (AutoresetMode; NEXT_STEP by default).
+        env_kwargs, token, root_certificates, certificate_chain, private_key, tls, timeout,
+            **kwargs: as for RemoteEnv.
+    """
+
+    def __init__(self, env_id: str, num_envs: int, target: str | Connection = DEFAULT_TARGET,
+                 *, max_episode_steps: int | None = None,
+                 autoreset_mode: Any = base.AutoresetMode.NEXT_STEP,
+                 env_kwargs: Mapping[str, Any] | None = None, token: str | None = None,
+                 root_certificates: bytes | str | None = None,
+                 certificate_chain: bytes | str | None = None,
+                 private_key: bytes | str | None = None, tls: bool | None = None,
+                 timeout: float | None = None, **kwargs: Any):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or (
+                num_envs < 1):
+            raise ValueError(f"num_envs is an int >= 1, not {num_envs!r}")
+        kwargs = make_kwargs(env_kwargs, kwargs)
+        mode = to_autoreset_mode(autoreset_mode)
+        self.closed = True  # until the copies exist
+        self._connection, self._owns_connection = connect(target, {
+            "token": token, "root_certificates": root_certificates,
+            "certificate_chain": certificate_chain, "private_key": private_key, "tls": tls,
+            "timeout": timeout})
+        try:
+            request = env_service_pb2.MakeRequest(env_id=env_id, num_envs=int(num_envs),
+                                                  autoreset_mode=_WIRE_AUTORESET[mode.value],
+                                                  kwargs=structs.to_struct(kwargs))
+            if max_episode_steps is not None:
+                request.max_episode_steps = max_episode_steps
+            made = self._connection.call("Make", request,
+                                         f"Make({env_id!r}, num_envs={num_envs})")
+        except BaseException:
+            self._close_connection()
+            raise
+        self._handle = made.handle
+        self.closed = False
+        try:
+            self.num_envs = made.num_envs
+            self.spec = EnvSpec.from_proto(made.spec, kwargs)
+            self.single_observation_space = space_proto.space_from_proto(
+                made.spec.observation_space, compat.spaces)
+            self.single_action_space = space_proto.space_from_proto(made.spec.action_space,
+                                                                    compat.spaces)
+            self.observation_space = space_proto.batch_space(self.single_observation_space,
+                                                             self.num_envs, compat.spaces)
+            self.action_space = space_proto.batch_space(self.single_action_space,
+                                                        self.num_envs, compat.spaces)
+        except BaseException:
+            self.close()
+            raise
+        self.autoreset_mode = mode
+        self.metadata = {"autoreset_mode": mode, "render_modes": []}
+        self.render_mode = None
+
+    def reset(self, *, seed: int | Sequence[int] | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        """Resets every copy, copy i with seed + i (a list must be [seed, seed + 1, ...]).
+
+        options["reset_mask"] (num_envs bools) resets only those copies; the others keep their
+        last observation. The other options go to every copy's reset.
+        """
+        seed = self._base_seed(seed)
+        super().reset(seed=seed)
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        request = env_service_pb2.VectorResetRequest(
+            handle=self._handle, options=structs.to_struct(options, "options"))
+        if seed is not None:
+            request.seed = seed
+        if mask is not None:
+            mask = np.asarray(mask)
+            if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
+                raise ValueError(f"reset_mask is a bool array of shape ({self.num_envs},), "
+                                 f"not {mask.dtype} of shape {mask.shape}")
+            request.reset_mask.extend(mask.tolist())
+        response = self._call("VectorReset", request)
+        return (tensors.to_numpy(response.observations),
+                self._batch_infos(response.infos))
+
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                          dict[str, Any]]:
+        """Steps every copy with its action (actions stacked: (num_envs, *single shape)):
+        (observations, rewards, terminations, truncations, infos), one entry per copy."""
+        request = env_service_pb2.VectorStepRequest(
+            handle=self._handle,
+            actions=space_proto.element_to_tensor(self.action_space, actions, compat.spaces))
+        response = self._call("VectorStep", request)
+        return (tensors.to_numpy(response.observations),
+                np.array(response.rewards, dtype=np.float64),
+                np.array(response.terminated, dtype=np.bool_),
+                np.array(response.truncated, dtype=np.bool_),
+                self._batch_infos(response.infos))
+
+    def render(self) -> None:
+        """The copies of a vector environment do not render."""
+        return None
+
+    def close(self, **kwargs: Any) -> None:
+        """Closes every copy on the server; calling it again does nothing."""
+        if self.closed:
+            return
+        self.closed = True
+        try:
+            self._connection.call("Close", env_service_pb2.CloseRequest(handle=self._handle),
+                                  f"Close on {self._name()}")
+        except errors.NotFoundError:
+            pass
+        finally:
+            self._close_connection()
+
+    def __enter__(self) -> RemoteVectorEnv:
+        return self
+
+    def __exit__(self, *exc_info: Any) -> bool:
+        self.close()
+        return False
+
+    @property
+    def handle(self) -> str:
+        """The server's opaque handle of the copies."""
+        return self._handle
+
+    def _base_seed(self, seed: int | Sequence[int] | None) -> int | None:
+        """The wire's seed for `seed`: copy i gets base + i, so only such lists map to one."""
+        if seed is None or isinstance(seed, (int, np.integer)):
+            return check_seed(seed)
+        seeds = list(seed)
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"{len(seeds)} seeds for {self.num_envs} copies")
+        if all(item is None for item in seeds):
+            return None
+        first = check_seed(seeds[0])
+        if seeds != [first + index for index in range(self.num_envs)]:
+            raise ValueError("the server seeds copy i with seed + i: pass seed=int, or a list "
+                             f"[s, s + 1, ...], not {seeds}")
+        return first
+
+    def _batch_infos(self, infos: Any) -> dict[str, Any]:
+        per_copy = [structs.info_from_struct(info) for info in infos]
+        for info in per_copy:
+            if "final_obs" in info:
+                info["final_obs"] = self._single_observation(info["final_obs"])
+        return vector_info.batch_infos(per_copy, self.num_envs)
+
+    def _single_observation(self, value: Any) -> Any:
+        """A final observation (nested lists of numbers in the info) as reset returns one."""
+        space = self.single_observation_space
+        array = np.asarray(value, dtype=space.dtype).reshape(space.shape)
+        return array[()] if array.ndim == 0 else array
+
+    def _name(self) -> str:
+        return f"{self.spec.id if self.spec else 'the environment'} x{self.num_envs}"
+
+    def _call(self, method: str, request: Any) -> Any:
+        if self.closed:
+            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
+                                    "this client closed the environments; make new ones",
+                                    f"{method} on {self._name()}", self._connection.target,
+                                    self._connection.timeout)
+        return self._connection.call(method, request, f"{method} on {self._name()}")
+
+    def _close_connection(self) -> None:
+        if self._owns_connection:
+            self._connection.close()
+
+
+def make_vec(env_id: str, num_envs: int = 1, target: str | Connection = DEFAULT_TARGET,
+             **kwargs: Any) -> RemoteVectorEnv:
+    """gymnasium.make_vec over the wire: RemoteVectorEnv(env_id, num_envs, target, **kwargs)."""
+    return RemoteVectorEnv(env_id, num_envs, target, **kwargs)

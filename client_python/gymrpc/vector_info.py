@@ -1,0 +1,58 @@
+"""Per-copy info dicts -> one batched info dict, as Gymnasium's vector environments return it.
+
+The server answers a vector call with one info per copy; Gymnasium 1.x gives the caller one
+dict instead, where info[key] is an array with an entry per copy and info["_" + key] says which
+copies have that key (VectorEnv._add_info). CleanRL reads it that way, e.g.
+info["final_info"]["episode"] behind the mask info["_final_info"].
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def _empty_array(value: Any, num_envs: int) -> np.ndarray:
+    """The batch array for a key whose first value is `value` (Gymnasium's rule)."""
+    if type(value) in (int, float, bool) or isinstance(value, np.number):
+        return np.zeros(num_envs, dtype=type(value))
+    if isinstance(value, np.ndarray):
+        return np.zeros((num_envs, *value.shape), dtype=value.dtype)
+    return np.full(num_envs, fill_value=None, dtype=object)
+
+
+def add_info(infos: dict[str, Any], info: dict[str, Any], index: int,
+             num_envs: int) -> dict[str, Any]:
+    """Adds copy `index`'s `info` to the batched `infos` (in place) and returns it.
+
+    Nested dicts are batched recursively; "final_obs" is kept as an object array of the copies'
+    observations, as Gymnasium keeps it.
+    """
+    for key, value in info.items():
+        if key == "final_obs":
+            array = infos.get(key)
+            if array is None:
+                array = np.full(num_envs, fill_value=None, dtype=object)
+            array[index] = value
+        elif isinstance(value, dict):
+            array = add_info(infos.get(key, {}), value, index, num_envs)
+        else:
+            array = infos.get(key)
+            if array is None:
+                array = _empty_array(value, num_envs)
+            array[index] = value
+        mask = infos.get(f"_{key}")
+        if mask is None:
+            mask = np.zeros(num_envs, dtype=np.bool_)
+        mask[index] = True
+        infos[key], infos[f"_{key}"] = array, mask
+    return infos
+
+
+def batch_infos(per_copy: list[dict[str, Any]], num_envs: int) -> dict[str, Any]:
+    """The batched info of every copy's info, in order."""
+    infos: dict[str, Any] = {}
+    for index, info in enumerate(per_copy):
+        add_info(infos, info, index, num_envs)
+    return infos
