@@ -8,7 +8,8 @@ add_library(gymrpc_common
   thread_pool.cc
   value.cc
 )
-target_include_directories(gymrpc_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gymrpc_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include>)
 target_link_libraries(gymrpc_common PUBLIC absl::status absl::statusor absl::strings
                                             absl::function_ref Threads::Threads)
 gymrpc_set_warnings(gymrpc_common)

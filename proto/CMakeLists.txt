@@ -9,7 +9,8 @@ set(GYMRPC_PROTO_FILES ${GYMRPC_PROTO_FILES} PARENT_SCOPE)
 
 add_library(gymrpc_proto ${GYMRPC_PROTO_FILES})
 target_link_libraries(gymrpc_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-target_include_directories(gymrpc_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(gymrpc_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+                                               $<INSTALL_INTERFACE:include>)
 
 protobuf_generate(TARGET gymrpc_proto LANGUAGE cpp
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}

@@ -1,0 +1,41 @@
+# `cmake --install`: the programs (gymrpc-server, gymrpc-train, gymrpc-health-check), and the
+# C++ client library as a CMake package, so that another project does
+#   find_package(gymrpc REQUIRED)
+#   target_link_libraries(my_trainer PRIVATE gymrpc::client)
+# with its headers (included as in this tree, "client_cpp/remote_env.h"), the generated
+# gymrpc/v1 headers and the .proto files (share/gymrpc/proto) beside it.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+install(TARGETS gymrpc-server gymrpc-train gymrpc-health-check
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+set_target_properties(gymrpc_client PROPERTIES EXPORT_NAME client)
+set_target_properties(gymrpc_common PROPERTIES EXPORT_NAME common)
+set_target_properties(gymrpc_wire PROPERTIES EXPORT_NAME wire)
+set_target_properties(gymrpc_proto PROPERTIES EXPORT_NAME proto)
+install(TARGETS gymrpc_client gymrpc_common gymrpc_wire gymrpc_proto EXPORT gymrpcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT gymrpcTargets NAMESPACE gymrpc:: FILE gymrpcTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gymrpc)
+
+# The client's public headers and those they include, by their paths in the tree.
+file(GLOB client_headers ${PROJECT_SOURCE_DIR}/client_cpp/*.h)
+file(GLOB common_headers ${PROJECT_SOURCE_DIR}/common/*.h)
+install(FILES ${client_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/client_cpp)
+install(FILES ${common_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/common)
+install(FILES ${PROJECT_SOURCE_DIR}/wire/convert.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wire)
+install(DIRECTORY ${PROJECT_BINARY_DIR}/proto/gymrpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+install(FILES ${GYMRPC_PROTO_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/gymrpc/proto/gymrpc/v1)
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gymrpcConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/gymrpcConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gymrpc
+                              PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gymrpcConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gymrpcConfig.cmake
+              ${PROJECT_BINARY_DIR}/gymrpcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gymrpc)

@@ -1,0 +1,256 @@
+#!/usr/bin/env python3
+"""The deployment files (docker/, deploy/) checked without a Docker engine or a cluster.
+
+There is no Docker engine on the build machines, so these tests check what can be checked
+without one: that the Dockerfile's build steps are the scripts CI runs and copies what the
+build makes; that the runtime image's packages (scripts/setup --runtime) hold every library
+the shipped programs link; that the flags in the compose file, the Kubernetes manifest and
+the systemd environment file start a real gymrpc-server (and gymrpc-train) that serves; that
+systemd-analyze accepts the unit; and that gymrpc-health-check, the image's health check,
+tells serving, draining and absent servers apart. Run by CTest (tests/interop/CMakeLists.txt).
+"""
+
+import os
+import pathlib
+import re
+import shlex
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+import yaml
+
+from taxi_interop_test import ServerProcess, path_from_env
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DOCKERFILE = ROOT / "docker" / "Dockerfile"
+COMPOSE = ROOT / "docker" / "compose.yaml"
+K8S = ROOT / "docker" / "k8s" / "gymrpc-server.yaml"
+UNIT = ROOT / "deploy" / "gymrpc-server.service"
+UNIT_ENV = ROOT / "deploy" / "gymrpc-server.env"
+# Libraries of Debian's base system, in every image the Dockerfile starts from.
+BASE_PACKAGES = {"libc6", "libgcc-s1"}
+RUN_TIMEOUT_SECONDS = 60
+
+
+def dockerfile_stages():
+    """The Dockerfile's instructions, as {stage: [(INSTRUCTION, arguments)]}."""
+    text = DOCKERFILE.read_text().replace("\\\n", " ")
+    stages, current = {}, None
+    for line in text.splitlines():
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        instruction, _, arguments = line.partition(" ")
+        instruction = instruction.upper()
+        if instruction == "FROM":
+            current = arguments.split()[-1]
+            stages[current] = []
+        stages[current].append((instruction, " ".join(arguments.split())))
+    return stages
+
+
+def instruction_arguments(stage, instruction):
+    return [arguments for name, arguments in stage if name == instruction]
+
+
+def runtime_packages():
+    """The packages of `scripts/setup --runtime`, read by bash itself."""
+    script = ("source <(sed -n '/^runtime_packages=(/,/^)/p' scripts/setup); "
+              'echo "${runtime_packages[@]}"')
+    return set(subprocess.run(["bash", "-c", script], cwd=ROOT, check=True,
+                              capture_output=True, text=True).stdout.split())
+
+
+def linked_packages(binary):
+    """The Debian packages that own the libraries `binary` names as NEEDED."""
+    dynamic = subprocess.run(["readelf", "-d", binary], check=True, capture_output=True,
+                             text=True).stdout
+    needed = re.findall(r"\(NEEDED\).*\[(.+)\]", dynamic)
+    resolved = {}
+    for line in subprocess.run(["ldd", binary], check=True, capture_output=True,
+                               text=True).stdout.splitlines():
+        match = re.match(r"\s*(\S+) => (\S+)", line)
+        if match:
+            resolved[match.group(1)] = match.group(2)
+    packages = {}
+    for library in needed:
+        real = os.path.realpath(resolved[library])
+        owner = subprocess.run(["dpkg", "-S", real], capture_output=True, text=True)
+        if owner.returncode != 0:  # usrmerge: dpkg may know the /lib path instead.
+            owner = subprocess.run(["dpkg", "-S", real.replace("/usr/lib/", "/lib/", 1)],
+                                   capture_output=True, text=True)
+        packages[library] = owner.stdout.split(":")[0] if owner.returncode == 0 else None
+    return packages
+
+
+def without_listen_flags(flags):
+    """`flags` without --host and --port: the tests listen on loopback, on a free port."""
+    return [flag for flag in flags if not re.match(r"--(host|port)=", flag)]
+
+
+def health_check(target, **kwargs):
+    return subprocess.run([path_from_env("GYMRPC_HEALTH_CHECK"), f"--target={target}",
+                           "--timeout_seconds=5"], capture_output=True, text=True,
+                          timeout=RUN_TIMEOUT_SECONDS, **kwargs)
+
+
+class DockerfileTest(unittest.TestCase):
+    def test_the_build_stage_runs_the_scripts_ci_runs(self):
+        build = dockerfile_stages()["build"]
+        self.assertTrue(instruction_arguments(build, "FROM")[0].startswith("debian:bookworm"))
+        run = " && ".join(instruction_arguments(build, "RUN"))
+        self.assertIn("scripts/setup", run)
+        self.assertIn("scripts/build", run)
+        # What scripts/build makes is what the runtime stage copies.
+        self.assertRegex(run, r"--target gymrpc-server gymrpc-train gymrpc-health-check")
+
+    def test_the_runtime_stage_ships_built_programs_as_a_non_root_user(self):
+        runtime = dockerfile_stages()["runtime"]
+        run = " && ".join(instruction_arguments(runtime, "RUN"))
+        self.assertIn("setup --runtime", run)
+        uid = re.search(r"useradd .*--uid (\d+)", run)
+        self.assertIsNotNone(uid)
+        self.assertNotEqual(uid.group(1), "0")
+        self.assertEqual(instruction_arguments(runtime, "USER"), ["gymrpc"])
+        copied = [arguments.split()[1:-1] for arguments in
+                  instruction_arguments(runtime, "COPY") if arguments.startswith("--from=build")]
+        self.assertEqual(len(copied), 1)
+        build_dir = pathlib.Path(path_from_env("GYMRPC_SERVER")).parents[1]
+        for source in copied[0]:
+            relative = pathlib.PurePosixPath(source).relative_to("/src/build")
+            self.assertTrue((build_dir / relative).is_file(), source)
+        self.assertIn('"--host=0.0.0.0"', instruction_arguments(runtime, "ENTRYPOINT")[0])
+        self.assertIn("gymrpc-health-check", instruction_arguments(runtime, "HEALTHCHECK")[0])
+        self.assertEqual(instruction_arguments(runtime, "STOPSIGNAL"), ["SIGTERM"])
+
+    def test_the_runtime_packages_hold_every_library_the_programs_link(self):
+        allowed = runtime_packages() | BASE_PACKAGES
+        for variable in ("GYMRPC_SERVER", "GYMRPC_TRAIN", "GYMRPC_HEALTH_CHECK"):
+            binary = path_from_env(variable)
+            for library, package in linked_packages(binary).items():
+                with self.subTest(binary=os.path.basename(binary), library=library):
+                    self.assertIn(package, allowed)
+
+
+class ManifestsTest(unittest.TestCase):
+    def setUp(self):
+        self.server_path = path_from_env("GYMRPC_SERVER")
+
+    def serves_with(self, flags):
+        """Starts the real server with `flags`, checks it is healthy, stops it."""
+        server = ServerProcess(self.server_path, without_listen_flags(flags))
+        try:
+            checked = health_check(server.target)
+            self.assertEqual(checked.returncode, 0, checked.stderr)
+        finally:
+            self.assertEqual(server.stop(), 0)
+
+    def test_the_compose_files_server_and_trainer_run(self):
+        compose = yaml.safe_load(COMPOSE.read_text())
+        server, trainer = compose["services"]["server"], compose["services"]["trainer"]
+        self.assertEqual(server["build"]["dockerfile"], "docker/Dockerfile")
+        self.assertTrue((COMPOSE.parent / server["build"]["context"] / "docker" /
+                         "Dockerfile").is_file())
+        self.assertTrue(all(port.startswith("127.0.0.1:") for port in server["ports"]))
+        self.assertEqual(trainer["depends_on"]["server"]["condition"], "service_healthy")
+        self.assertEqual(trainer["entrypoint"], ["gymrpc-train"])
+        self.serves_with(server["command"])
+
+        # The trainer's command line, against a real server, with a small budget.
+        server_process = ServerProcess(self.server_path, without_listen_flags(server["command"]))
+        try:
+            with tempfile.TemporaryDirectory() as runs:
+                command = []
+                for flag in trainer["command"]:
+                    if flag.startswith("--server="):
+                        self.assertEqual(flag, "--server=server:50051")
+                        flag = f"--server={server_process.target}"
+                    elif flag.startswith("--steps="):
+                        flag = "--steps=300"
+                    elif flag.startswith("--out=/runs/"):
+                        flag = f"--out={runs}/{flag[len('--out=/runs/'):]}"
+                    command.append(flag)
+                trained = subprocess.run([path_from_env("GYMRPC_TRAIN"), *command],
+                                         capture_output=True, text=True,
+                                         timeout=RUN_TIMEOUT_SECONDS)
+                self.assertEqual(trained.returncode, 0, trained.stderr)
+                self.assertTrue(any(pathlib.Path(runs).rglob("episodes.csv")))
+        finally:
+            self.assertEqual(server_process.stop(), 0)
+
+    def test_the_kubernetes_fleet_is_consistent_and_its_flags_serve(self):
+        documents = {doc["kind"]: doc for doc in yaml.safe_load_all(K8S.read_text())}
+        service, stateful_set = documents["Service"], documents["StatefulSet"]
+        self.assertEqual(service["spec"]["clusterIP"], "None")  # Headless.
+        self.assertEqual(stateful_set["spec"]["serviceName"], service["metadata"]["name"])
+        template = stateful_set["spec"]["template"]
+        self.assertEqual(service["spec"]["selector"], template["metadata"]["labels"])
+        self.assertEqual(stateful_set["spec"]["selector"]["matchLabels"],
+                         template["metadata"]["labels"])
+        container = template["spec"]["containers"][0]
+        port = container["ports"][0]["containerPort"]
+        self.assertEqual(port, 50051)  # The image's entrypoint listens there.
+        self.assertEqual(container["readinessProbe"]["grpc"]["port"], port)
+        self.assertEqual(container["livenessProbe"]["grpc"]["port"], port)
+        self.assertTrue(template["spec"]["securityContext"]["runAsNonRoot"])
+        dockerfile_uid = re.search(r"--uid (\d+)", DOCKERFILE.read_text()).group(1)
+        self.assertEqual(template["spec"]["securityContext"]["runAsUser"], int(dockerfile_uid))
+        mount = container["volumeMounts"][0]["mountPath"]
+        args = container["args"]
+        self.assertIn(f"--auth_token_file={mount}/tokens", args)
+        with tempfile.TemporaryDirectory() as secret:
+            tokens = pathlib.Path(secret) / "tokens"
+            tokens.write_text("0123456789abcdef0123456789abcdef\n")
+            self.serves_with([arg.replace(f"{mount}/", f"{secret}/") for arg in args])
+
+    def test_systemd_accepts_the_unit_and_its_environment_file_serves(self):
+        unit = UNIT.read_text()
+        for setting in ("DynamicUser=yes", "Restart=on-failure", "KillSignal=SIGTERM",
+                        "EnvironmentFile=/etc/default/gymrpc-server",
+                        "ExecStart=/usr/local/bin/gymrpc-server $GYMRPC_SERVER_FLAGS"):
+            self.assertIn(setting, unit.splitlines())
+        with tempfile.TemporaryDirectory() as units:
+            # systemd-analyze checks that ExecStart's program exists: point it at the build's.
+            checked_unit = pathlib.Path(units) / UNIT.name
+            checked_unit.write_text(unit.replace("/usr/local/bin/gymrpc-server",
+                                                 self.server_path))
+            verified = subprocess.run(["systemd-analyze", "verify", str(checked_unit)],
+                                      capture_output=True, text=True,
+                                      timeout=RUN_TIMEOUT_SECONDS)
+            self.assertEqual(verified.returncode, 0, verified.stderr)
+            self.assertEqual(verified.stderr.strip(), "")
+        flags = dict(line.split("=", 1) for line in UNIT_ENV.read_text().splitlines()
+                     if line and not line.startswith("#"))["GYMRPC_SERVER_FLAGS"]
+        self.assertIn("--host=127.0.0.1", shlex.split(flags))  # Loopback unless told.
+        self.serves_with(shlex.split(flags))
+
+
+class HealthCheckTest(unittest.TestCase):
+    def test_serving_draining_and_absent_servers_have_their_exit_codes(self):
+        server = ServerProcess(path_from_env("GYMRPC_SERVER"), ["--drain_seconds=5"])
+        target = server.target
+        try:
+            serving = health_check(target)
+            self.assertEqual(serving.returncode, 0, serving.stderr)
+            self.assertIn("SERVING", serving.stdout)
+            server._process.send_signal(signal.SIGTERM)
+            # The drain lasts 5 s from the signal; the first NOT_SERVING comes within it.
+            draining = None
+            for _ in range(40):
+                draining = health_check(target)
+                if draining.returncode != 0:
+                    break
+                time.sleep(0.05)
+            self.assertEqual(draining.returncode, 1, draining.stdout + draining.stderr)
+            self.assertIn("NOT_SERVING", draining.stdout)
+        finally:
+            self.assertEqual(server.stop(), 0)
+        absent = health_check(target)
+        self.assertEqual(absent.returncode, 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
