@@ -107,6 +107,13 @@ class DockerfileTest(unittest.TestCase):
         # What scripts/build makes is what the runtime stage copies.
         self.assertRegex(run, r"--target gymrpc-server gymrpc-train gymrpc-health-check")
 
+    def test_the_build_context_leaves_host_build_directories_out(self):
+        # COPY . . would otherwise bring a host's build/CMakeCache.txt into /src/build, and
+        # CMake refuses a cache made in another directory.
+        ignored = (ROOT / ".dockerignore").read_text().split()
+        for pattern in ("build/", "build-*/"):
+            self.assertIn(pattern, ignored)
+
     def test_the_runtime_stage_ships_built_programs_as_a_non_root_user(self):
         runtime = dockerfile_stages()["runtime"]
         run = " && ".join(instruction_arguments(runtime, "RUN"))
