@@ -96,6 +96,14 @@ class Connection:
         except grpc.RpcError as error:
             raise errors.from_rpc_error(error, description, self.target, self.timeout) from None
 
+    def wait_for_ready(self, seconds: float) -> bool:
+        """Waits up to `seconds` for the channel to connect (it tries at once); whether it did."""
+        try:
+            grpc.channel_ready_future(self._channel).result(timeout=max(seconds, 0.0))
+            return True
+        except grpc.FutureTimeoutError:
+            return False
+
     def list_envs(self) -> list[EnvSpec]:
         """The spec of every environment the server offers (with its default kwargs), by id."""
         response = self.call("ListEnvs", env_service_pb2.ListEnvsRequest())

@@ -9,7 +9,8 @@
 It is a gymnasium.Env whenever gymnasium is importable (see compat.py), so Gymnasium's
 wrappers, Stable-Baselines3 and CleanRL take it as they take a local environment. Every call is
 one unary RPC with a deadline; a failed call raises gymrpc.Error with the server's status code
-and message, and changes nothing on the server.
+and message, and changes nothing on the server. After the server went away (a restart),
+reconnect() makes the environment again.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from typing import Any
 import grpc
 import numpy as np
 
-from gymrpc import compat, errors, space_proto, structs, tensors
+from gymrpc import compat, errors, reconnect, space_proto, structs, tensors
 from gymrpc.connection import DEFAULT_TARGET, Connection
 from gymrpc.spec import EnvSpec
 from gymrpc.v1 import env_service_pb2
@@ -98,6 +99,7 @@ class RemoteEnv(compat.Env):
                                                   kwargs=structs.to_struct(kwargs))
             if max_episode_steps is not None:
                 request.max_episode_steps = max_episode_steps
+            self._make_request = request  # what reconnect() sends again
             made = self._connection.call("Make", request, f"Make({env_id!r})")
         except BaseException:
             self._close_connection()
@@ -165,7 +167,8 @@ class RemoteEnv(compat.Env):
     def close(self) -> None:
         """Closes the environment on the server; calling it again does nothing.
 
-        An environment the server no longer has (closed for being idle) counts as closed.
+        An environment the server no longer has (closed for being idle, or a restarted or
+        vanished server) counts as closed.
         """
         if self._closed:
             return
@@ -173,7 +176,9 @@ class RemoteEnv(compat.Env):
         try:
             self._connection.call("Close", env_service_pb2.CloseRequest(handle=self._handle),
                                   f"Close on {self.spec.id if self.spec else 'the environment'}")
-        except errors.NotFoundError:
+        except (errors.NotFoundError, errors.UnavailableError):
+            # Nothing left to close: a restarted server forgot the environment, and a vanished
+            # one's idle timeout reaps it.
             pass
         finally:
             self._close_connection()
@@ -203,6 +208,25 @@ class RemoteEnv(compat.Env):
         return self._transition_model
 
     # gymrpc's own.
+
+    def reconnect(self, timeout: float = reconnect.DEFAULT_RECONNECT_SECONDS) -> None:
+        """Makes the environment again after its server went away.
+
+        A server that is gone answers every call with UnavailableError at once. This waits
+        for it, with backoff, for up to `timeout` seconds, and makes the environment again with
+        the same id, kwargs, render mode and time limit. The episode in flight is lost: call
+        reset() next, as after make. Raises DeadlineExceededError when the server does not
+        answer in time, and the server's error when it refuses the environment.
+        """
+        if self._closed:
+            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
+                                    "this client closed the environment; make a new one",
+                                    f"reconnect of {self.spec.id}", self._connection.target,
+                                    self._connection.timeout)
+        made = reconnect.remake(self._connection, self._handle, self._make_request,
+                                f"Make({self.spec.id!r}) again", timeout)
+        self._handle = made.handle
+        self._transition_model = None
 
     @property
     def handle(self) -> str:

@@ -19,7 +19,7 @@ from typing import Any
 import grpc
 import numpy as np
 
-from gymrpc import base, compat, errors, space_proto, structs, tensors, vector_info
+from gymrpc import base, compat, errors, reconnect, space_proto, structs, tensors, vector_info
 from gymrpc.connection import DEFAULT_TARGET, Connection
 from gymrpc.remote_env import check_seed, connect, make_kwargs
 from gymrpc.spec import EnvSpec
@@ -84,6 +84,7 @@ class RemoteVectorEnv(compat.VectorEnv):
                                                   kwargs=structs.to_struct(kwargs))
             if max_episode_steps is not None:
                 request.max_episode_steps = max_episode_steps
+            self._make_request = request  # what reconnect() sends again
             made = self._connection.call("Make", request,
                                          f"Make({env_id!r}, num_envs={num_envs})")
         except BaseException:
@@ -160,7 +161,9 @@ class RemoteVectorEnv(compat.VectorEnv):
         try:
             self._connection.call("Close", env_service_pb2.CloseRequest(handle=self._handle),
                                   f"Close on {self._name()}")
-        except errors.NotFoundError:
+        except (errors.NotFoundError, errors.UnavailableError):
+            # Nothing left to close: a restarted server forgot the environment, and a vanished
+            # one's idle timeout reaps it.
             pass
         finally:
             self._close_connection()
@@ -176,6 +179,19 @@ class RemoteVectorEnv(compat.VectorEnv):
     def handle(self) -> str:
         """The server's opaque handle of the copies."""
         return self._handle
+
+    def reconnect(self, timeout: float = reconnect.DEFAULT_RECONNECT_SECONDS) -> None:
+        """Makes the copies again after their server went away, as RemoteEnv.reconnect: the
+        same id, number of copies, kwargs, time limit and autoreset mode; every copy's episode
+        is lost, so reset() comes next."""
+        if self.closed:
+            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
+                                    "this client closed the copies; make new ones",
+                                    f"reconnect of {self._name()}", self._connection.target,
+                                    self._connection.timeout)
+        made = reconnect.remake(self._connection, self._handle, self._make_request,
+                                f"Make of {self._name()} again", timeout)
+        self._handle = made.handle
 
     def _base_seed(self, seed: int | Sequence[int] | None) -> int | None:
         """The wire's seed for `seed`: copy i gets base + i, so only such lists map to one."""
