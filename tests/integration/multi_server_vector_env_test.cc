@@ -4,9 +4,11 @@
 // documented; gymrpc-train spreads --num_envs over a --server list.
 #include "client_cpp/multi_server_vector_env.h"
 
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <memory>
 #include <string>
@@ -18,6 +20,7 @@
 #include "tests/integration/child_process.h"
 #include "tests/integration/server_process.h"
 #include "tests/integration/start_server.h"
+#include "tests/log_files.h"
 #include "tests/scratch_dir.h"
 
 namespace gymrpc::client {
@@ -130,11 +133,13 @@ TEST_F(MultiServerVectorEnvTest, MistakesAndALostServerAreNamed) {
   EXPECT_THAT(std::string(step.status().message()), HasSubstr("server 1"));
 }
 
-// Runs gymrpc-train to the end; its exit code.
-int Train(const std::vector<std::string>& flags) {
+// Runs gymrpc-train to the end, its stderr to `stderr_path`; its exit code.
+int Train(const std::vector<std::string>& flags, const std::string& stderr_path) {
   std::vector<std::string> args = {GYMRPC_TRAIN_PATH};
   args.insert(args.end(), flags.begin(), flags.end());
-  const pid_t pid = testing::SpawnChild(args);
+  const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const pid_t pid = testing::SpawnChild(args, /*stdout_fd=*/-1, err);
+  if (err >= 0) close(err);
   int status = 0;
   if (pid <= 0 || waitpid(pid, &status, 0) != pid) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -147,14 +152,18 @@ TEST_F(MultiServerVectorEnvTest, GymrpcTrainSpreadsItsCopiesOverTheServerList) {
                                         "--progress=off",    "--out=" + scratch.Path("run")};
   std::vector<std::string> both = run;
   both.push_back("--server=" + first_->target() + "," + second_->target());
-  EXPECT_EQ(Train(both), 0);
-  // A second server that has room for one environment only: the trainer asked it for two
-  // copies (4 over 2 servers), so it used it.
+  EXPECT_EQ(Train(both, scratch.Path("both.err")), 0)
+      << testing::ReadFile(scratch.Path("both.err"));
+  // A second server that has room for one environment only: the trainer asks it for two
+  // copies (4 over 2 servers), and the refusal names it.
   std::unique_ptr<testing::ServerProcess> small = testing::StartServerOrFail({"--max_envs=1"});
   ASSERT_NE(small, nullptr);
   std::vector<std::string> crowded = run;
   crowded.push_back("--server=" + first_->target() + "," + small->target());
-  EXPECT_EQ(Train(crowded), 1);
+  EXPECT_EQ(Train(crowded, scratch.Path("crowded.err")), 1);
+  const std::string refusal = testing::ReadFile(scratch.Path("crowded.err"));
+  EXPECT_THAT(refusal, HasSubstr("server 1"));
+  EXPECT_THAT(refusal, HasSubstr("RESOURCE_EXHAUSTED"));
 }
 
 }  // namespace
