@@ -7,14 +7,12 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "client_cpp/agents/dqn.h"
+#include "client_cpp/agents/rng_streams.h"
 #include "client_cpp/nn/loss.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::agents {
 namespace {
-
-constexpr uint64_t kSampleStream = 0x9e3779b97f4a7c15;
-constexpr uint64_t kCriticSeedStream = 0x632be59bd9b4e019;
 
 double Mean(const std::vector<double>& values) {
   if (values.empty()) return 0.0;
@@ -88,8 +86,10 @@ absl::StatusOr<std::unique_ptr<DdpgAgent>> DdpgAgent::Make(const Space& observat
   critic_config.input_size = input_size + action_size;
   critic_config.output_size = 1;
   critic_config.output_activation = nn::Activation::kIdentity;
-  ASSIGN_OR_RETURN(nn::Mlp actor, nn::Mlp::Create(actor_config, seed));
-  ASSIGN_OR_RETURN(nn::Mlp critic, nn::Mlp::Create(critic_config, seed ^ kCriticSeedStream));
+  ASSIGN_OR_RETURN(nn::Mlp actor,
+                   nn::Mlp::Create(actor_config, StreamSeed(seed, RngStream::kNetworkInit)));
+  ASSIGN_OR_RETURN(nn::Mlp critic,
+                   nn::Mlp::Create(critic_config, StreamSeed(seed, RngStream::kCriticInit)));
   ASSIGN_OR_RETURN(nn::Adam actor_adam,
                    nn::Adam::Create(actor, {.learning_rate = config.actor_learning_rate}));
   ASSIGN_OR_RETURN(nn::Adam critic_adam,
@@ -117,8 +117,8 @@ DdpgAgent::DdpgAgent(Space observation_space, Space action_space, const DdpgConf
       critic_adam_(std::move(critic_adam)),
       noise_(std::move(noise)),
       buffer_(config.buffer_size, input_size_, action_size_),
-      explore_rng_(seed),
-      sample_rng_(seed ^ kSampleStream),
+      explore_rng_(StreamSeed(seed, RngStream::kExplore)),
+      sample_rng_(StreamSeed(seed, RngStream::kReplaySample)),
       act_input_(input_size_),
       act_u_(action_size_),
       noise_buf_(action_size_),

@@ -12,16 +12,11 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "client_cpp/agents/exploration.h"
+#include "client_cpp/agents/rng_streams.h"
 #include "client_cpp/nn/loss.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::agents {
-namespace {
-
-constexpr uint64_t kSampleStream = 0x9e3779b97f4a7c15;
-
-}  // namespace
-
 absl::StatusOr<DqnConfig> ReadDqnConfig(Hyperparameters& h) {
   DqnConfig c;
   c.observation_scaling = ReadObservationScaling(h);
@@ -87,7 +82,7 @@ absl::StatusOr<std::unique_ptr<DqnAgent>> DqnAgent::Make(const Space& observatio
   mlp.hidden_sizes = config.hidden;
   mlp.output_size = config.dueling ? num_actions + 1 : num_actions;
   mlp.hidden_activation = config.activation;
-  ASSIGN_OR_RETURN(nn::Mlp q, nn::Mlp::Create(mlp, seed));
+  ASSIGN_OR_RETURN(nn::Mlp q, nn::Mlp::Create(mlp, StreamSeed(seed, RngStream::kNetworkInit)));
   ASSIGN_OR_RETURN(nn::Adam adam, nn::Adam::Create(q, {.learning_rate = config.learning_rate}));
   ASSIGN_OR_RETURN(Schedule epsilon, Schedule::Make(config.epsilon));
   return std::unique_ptr<DqnAgent>(new DqnAgent(observation_space, action_space, config,
@@ -109,8 +104,8 @@ DqnAgent::DqnAgent(Space observation_space, Space action_space, const DqnConfig&
       adam_(std::move(adam)),
       epsilon_schedule_(std::move(epsilon)),
       buffer_(config.buffer_size, input_size_, 1),
-      explore_rng_(seed),
-      sample_rng_(seed ^ kSampleStream),
+      explore_rng_(StreamSeed(seed, RngStream::kExplore)),
+      sample_rng_(StreamSeed(seed, RngStream::kReplaySample)),
       act_input_(input_size_),
       act_values_(num_actions_),
       obs_buf_(input_size_),

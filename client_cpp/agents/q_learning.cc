@@ -5,16 +5,10 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "client_cpp/agents/rng_streams.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::agents {
-namespace {
-
-// Seeds the greedy tie-breaking generator apart from the exploring one.
-constexpr uint64_t kGreedyStream = 0x9e3779b97f4a7c15;
-
-}  // namespace
-
 absl::StatusOr<TabularConfig> ReadTabularConfig(Hyperparameters& hyperparameters,
                                                 const Space& observation_space,
                                                 const Space& action_space) {
@@ -83,8 +77,8 @@ TabularAgent::TabularAgent(std::string kind, Space observation_space, Space acti
       exploration_(std::move(parts.exploration)),
       discount_(config.discount),
       table_(discretizer_.num_states(), discretizer_.num_actions(), config.initial_q),
-      explore_rng_(seed),
-      greedy_rng_(seed ^ kGreedyStream),
+      explore_rng_(StreamSeed(seed, RngStream::kExplore)),
+      greedy_rng_(StreamSeed(seed, RngStream::kGreedyTies)),
       count_visits_(config.learning_rate.unit == "visits"),
       visits_(count_visits_ ? table_.values().size() : 0, 0),
       last_episode_step_size_(learning_rate_.Value(0)) {}

@@ -15,7 +15,8 @@
 // Schedules count episodes: Act, Observe and Metrics use the values of the current episode
 // (0 for the first), and EndEpisode moves on to the next; only the learning rate may count
 // visits instead (learning_rate_unit, below). Exploring actions (Act with explore = true) come
-// from a generator seeded by `seed`; greedy actions (explore = false) break ties from a second
+// from a generator of their own (rng_streams.h: never the environment's draws, even when both get
+// the same seed); greedy actions (explore = false) break ties from a second
 // generator, so evaluating between training episodes does not change what training does.
 //
 // Hyperparameters (the names are gymrpc-train flags; the same for Q-learning and SARSA):
@@ -59,7 +60,7 @@
 //
 // Taxi-v3: --learning_rate=0.5 --discount=0.95 --epsilon_schedule=linear
 // --epsilon_decay_episodes=5000 --epsilon_min=0.1 plays optimally from all 300 starting states
-// after 660 to 860 episodes (seeds 0-4, tests/unit/tabular_agents_test.cc).
+// after 580 to 740 episodes (seeds 0-4, tests/unit/tabular_agents_test.cc).
 //
 // Save writes the table (q_table.h) with the agent kind, both spaces, the discretizer
 // settings and the episode count. Load reads it back into an agent made for the same spaces:

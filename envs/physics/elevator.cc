@@ -89,7 +89,10 @@ absl::StatusOr<ResetResult> ElevatorEnv::Reset(std::optional<uint64_t> seed,
   SeedIfGiven(seed);
   passengers_.emplace(static_cast<int>(config_.floors.size()), config_.capacity, initial, rng());
   model_ = std::make_unique<ElevatorModel>(drive_, schedule_.Height(0), LoadAt(0.0));
-  pid_.Reset();
+  // The drive weighs the load before the brake lifts and pre-torques with what holds it, as
+  // elevator drives do: without it the car would drop or rise at up to 2.1 m/s^2 in the first
+  // period, before any controller could answer.
+  pid_.Reset(HoldingTorque(model_->load()));
   steps_ = 0;
   acceleration_ = 0.0;
   last_torque_ = 0.0;
@@ -129,7 +132,13 @@ absl::StatusOr<StepResult> ElevatorEnv::Step(const Tensor& action) {
 }
 
 double ElevatorEnv::LoadAt(double time) const {
-  return passengers_->PassengersAt(schedule_, time) * config_.passenger_mass;
+  const double boarding = std::min(config_.boarding_time, config_.dwell_time / 2);
+  return passengers_->AboardAt(schedule_, time, boarding) * config_.passenger_mass;
+}
+
+double ElevatorEnv::HoldingTorque(double load) const {
+  const double unbalanced = drive_.car_mass + load - drive_.counterweight_mass;
+  return unbalanced * drive_.gravity * drive_.sheave_radius / drive_.gear_ratio;
 }
 
 Tensor ElevatorEnv::Observation() const {
@@ -216,7 +225,10 @@ std::vector<KwargSpec> ElevatorKwargs(bool discrete) {
        .max = 100.0},
       number("floor_height", defaults.floor_height, 1.0, 10.0, "metres between floors"),
       number("dwell_time", defaults.dwell_time, 0.0, 60.0,
-             "seconds at each floor; the load changes halfway through"),
+             "seconds at each floor; the load starts changing halfway through"),
+      number("boarding_time", defaults.boarding_time, 0.0, 30.0,
+             "seconds the passengers of a stop take to cross the doors (the load moves linearly "
+             "to the new one; at most half the dwell is used; 0: all at once)"),
       {.name = "setpoint_profile",
        .type = KwargType::kString,
        .default_value = Value("trapezoid"),
@@ -296,6 +308,7 @@ absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, const std::strin
   }
   config.floor_height = kwargs.GetDouble("floor_height");
   config.dwell_time = kwargs.GetDouble("dwell_time");
+  config.boarding_time = kwargs.GetDouble("boarding_time");
   config.profile = kwargs.GetString("setpoint_profile") == "step" ? SetpointProfile::kStep
                                                                   : SetpointProfile::kTrapezoid;
   config.setpoint_speed = kwargs.GetDouble("setpoint_speed");

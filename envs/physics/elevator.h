@@ -8,10 +8,11 @@
 // setpoint through the floor sequence 0 -> 4 -> 0 -> 1 -> 3 (3 m floors) over 70 s while its
 // load changes at every stop, as passengers leave and board, so the torque that holds it still
 // changes too. Setpoint timing and passenger draws are in envs/physics/floor_schedule.h:
-// dwell_time at each floor (the load changes halfway through), moves on a trapezoidal speed
+// dwell_time at each floor (the load starts changing halfway through, as the passengers cross
+// the doors over boarding_time), moves on a trapezoidal speed
 // profile (setpoint_speed, setpoint_acceleration), or steps that jump at the start of each
 // move. With the defaults the moves 0->4, 4->0, 0->1, 1->3 take 14, 14, 5 and 8 s; the setpoint
-// reaches floor 3 at 61 s and holds it; the loads change at 21.5, 40.5, 50.5 and 63.5 s.
+// reaches floor 3 at 61 s and holds it; the loads start changing at 21.5, 40.5, 50.5 and 63.5 s.
 //
 // Drive train (defaults), chosen so that 50 N m lifts a full car at about 1 m/s^2:
 //   motor inertia J_m = 0.01 kg m^2, gear ratio N = 20, sheave radius r = 0.2 m and inertia
@@ -61,7 +62,9 @@
 // ## Starting state
 // The car at rest at floors[0]; passengers aboard uniform on {0..capacity} (or the reset option
 // "passengers", an integer in [0, capacity]); the passengers at every later stop are drawn at
-// reset too, so the loads depend on the seed only. No other reset option is accepted.
+// reset too, so the loads depend on the seed only. No other reset option is accepted. The drive
+// weighs the load before it starts: the reference PID's integral starts at the torque that holds
+// the car, so in modes pid and residual the car does not lurch in the first period.
 //
 // ## Episode end
 // Never terminated; truncated after 700 steps of 0.1 s = 70 s (the registry's TimeLimit, the
@@ -69,9 +72,10 @@
 //
 // ## Information
 // reset() and step() return {"pid_torque": what the reference PID commands this step (0 on
-// reset), "torque": the torque applied (0 on reset), "load": kg aboard, "passengers",
-// "floor_index": index in floors of the floor being dwelt at or moved to, "target_floor":
-// floors[floor_index], "time": s since reset}.
+// reset), "torque": the torque applied (0 on reset), "load": kg aboard (passengers crossing the
+// doors count in proportion), "passengers" (the count aboard once the stop's boarding is done, from
+// its start), "floor_index": index in floors of the floor being dwelt at or moved to,
+// "target_floor": floors[floor_index], "time": s since reset}.
 //
 // ## Arguments
 // - mode (string, "agent"): "agent" (the action is the torque), "pid" (the reference PID on the
@@ -83,6 +87,10 @@
 // - floors (list of double, [0, 4, 0, 1, 3], each in [-100, 100], 1 to 100 entries)
 // - floor_height (double, 3, in [1, 10]): metres between floors
 // - dwell_time (double, 5, in [0, 60]): seconds at each floor before leaving
+// - boarding_time (double, 2, in [0, 30]): seconds a stop's passengers take to cross the doors;
+//   the load moves linearly from the old to the new over it (at most half the dwell, so it is
+//   whole before the car leaves; 0: at once). All at once, a load step jolts the car at up to
+//   2.9 m/s^2 before any controller can answer.
 // - setpoint_profile (string, "trapezoid"): "trapezoid" or "step"
 // - setpoint_speed (double, 1, in [0.1, 5]) m/s and setpoint_acceleration (double, 0.5, in
 //   [0.05, 5]) m/s^2: the trapezoid's cruise speed and ramps (they also time the step profile)
@@ -98,8 +106,9 @@
 // - action_limit (double, 50, in [0.5, 50]): L above, N m
 // - ElevatorDiscrete-v0 only: torque_step (double, 10, in [0.5, 50]); L / torque_step must be a
 //   whole number, else InvalidArgument naming torque_step
-// With the defaults the PID mode returns -18.12 on average over seeds 0-9 (from -26.2 to -14.8;
-// it stays within 0.085 m of each floor through every dwell, load changes included): the
+// With the defaults the PID mode returns -15.93 on average over seeds 0-9 (from -20.3 to -13.0;
+// it stays within 0.021 m of each floor through every dwell, load changes included, and its
+// acceleration stays under 0.93 m/s^2): the
 // baseline agents are compared against.
 // Render mode "rgb_array": a 600x400 frame of the shaft (grey) with a line per floor and one
 // tick per floor above the lowest, the car (blue, its floor at its position), the counterweight
@@ -142,6 +151,8 @@ struct ElevatorConfig {
   std::vector<double> floors = {0, 4, 0, 1, 3};
   double floor_height = 3.0;
   double dwell_time = 5.0;
+  // s for the passengers of a stop to cross the doors (at most half the dwell is used).
+  double boarding_time = 2.0;
   SetpointProfile profile = SetpointProfile::kTrapezoid;
   double setpoint_speed = 1.0;
   double setpoint_acceleration = 0.5;
@@ -182,6 +193,8 @@ class ElevatorEnv final : public EnvBase {
  private:
   std::string id() const;
   double LoadAt(double time) const;  // kg aboard at `time` (s since reset).
+  // The motor torque that holds the car still with `load` kg aboard.
+  double HoldingTorque(double load) const;
   Tensor Observation() const;
   Struct Info(double pid_torque, double torque) const;
 

@@ -1,5 +1,6 @@
 #include "envs/physics/floor_schedule.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -88,13 +89,28 @@ PassengerSchedule::PassengerSchedule(int num_floors, int capacity, std::optional
   }
 }
 
+double PassengerSchedule::AboardAt(const FloorSchedule& schedule, double t,
+                                   double boarding_duration) const {
+  const int stop = LastBoardingStop(schedule, t);
+  const double elapsed = t - schedule.BoardingTime(stop);
+  if (stop == 0 || boarding_duration <= 0 || elapsed + kTimeEpsilon >= boarding_duration) {
+    return counts_[stop];
+  }
+  const double fraction = std::max(0.0, elapsed) / boarding_duration;
+  return counts_[stop - 1] + (counts_[stop] - counts_[stop - 1]) * fraction;
+}
+
 int PassengerSchedule::PassengersAt(const FloorSchedule& schedule, double t) const {
+  return counts_[LastBoardingStop(schedule, t)];
+}
+
+int PassengerSchedule::LastBoardingStop(const FloorSchedule& schedule, double t) const {
   int stop = 0;
   while (stop + 1 < static_cast<int>(counts_.size()) &&
          schedule.BoardingTime(stop + 1) <= t + kTimeEpsilon) {
     ++stop;
   }
-  return counts_[stop];
+  return stop;
 }
 
 }  // namespace gymrpc::envs

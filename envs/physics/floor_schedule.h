@@ -12,7 +12,10 @@
 //
 // Passengers: the car starts with n0 aboard. At each later stop i (floors[1], floors[2], ...)
 // halfway through its dwell (the doors are open): leaving ~ uniform on {0..n}, then boarding ~
-// uniform on {0..capacity - n + leaving}; the load is passengers * passenger_mass.
+// uniform on {0..capacity - n + leaving}; the load is passengers * passenger_mass. They cross
+// the doors one after another, not all in one instant: over a boarding duration the count aboard
+// moves linearly from the old to the new (a load step of several passengers in one instant would
+// jolt the car harder than any controller could answer, at up to 2.9 m/s^2).
 #ifndef GYMRPC_ENVS_PHYSICS_FLOOR_SCHEDULE_H_
 #define GYMRPC_ENVS_PHYSICS_FLOOR_SCHEDULE_H_
 
@@ -75,10 +78,17 @@ class PassengerSchedule {
 
   // Passengers aboard at time t under `schedule` (a change applies from its boarding time on).
   int PassengersAt(const FloorSchedule& schedule, double t) const;
+  // The passengers aboard at time t, counting those crossing the doors: from a stop's boarding
+  // time on, the count moves linearly to the stop's over `boarding_duration` seconds (0: at
+  // once). A duration up to half the dwell ends every crossing before the car leaves.
+  double AboardAt(const FloorSchedule& schedule, double t, double boarding_duration) const;
   // counts()[0] at the start, counts()[i] after the stop at floors[i].
   const std::vector<int>& counts() const { return counts_; }
 
  private:
+  // The last stop whose boarding time is at or before t (0 before the first).
+  int LastBoardingStop(const FloorSchedule& schedule, double t) const;
+
   std::vector<int> counts_;
 };
 

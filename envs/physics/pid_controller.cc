@@ -20,8 +20,8 @@ double PidController::Update(double error) {
   return Update(error, rate);
 }
 
-void PidController::Reset() {
-  integral_ = 0.0;
+void PidController::Reset(double output) {
+  integral_ = gains_.ki > 0 ? output / gains_.ki : 0.0;
   previous_error_ = 0.0;
   has_previous_ = false;
 }

@@ -28,8 +28,10 @@ class PidController {
   // The same, with the rate from differencing successive errors (0 on the first call).
   double Update(double error);
 
-  // Forgets the integral and the previous error (call at episode start).
-  void Reset();
+  // Forgets the previous error and starts the integral where it outputs `output` on a zero
+  // error (call at episode start; a drive that knows the torque holding its load pre-torques
+  // with it). With ki = 0 the integral starts at 0.
+  void Reset(double output = 0.0);
 
   const Gains& gains() const { return gains_; }
 

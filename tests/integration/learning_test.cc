@@ -42,8 +42,7 @@ class LearningTest : public testing::SharedServerTest {
   // 21,000 steps (30 episodes), and compares the kept policy with the PID alone.
   static void ExpectElevatorAgentWithinTheMargin(const std::string& agent_name,
                                                  const std::string& env_id, Struct kwargs,
-                                                 const Hyperparameters& hyperparameters,
-                                                 bool check_acceleration);
+                                                 const Hyperparameters& hyperparameters);
 };
 
 // The first seed of the episodes on which trained policies are judged, and compared with the
@@ -146,7 +145,7 @@ TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
   for (int64_t s : starts) optimal_mean += optimal->values[s] / starts.size();
   EXPECT_NEAR(optimal_mean, 7.93, 0.005);
 
-  // Optimal from every start within 660 to 860 episodes for seeds 0-4 in-process
+  // Optimal from every start within 580 to 740 episodes for seeds 0-4 in-process
   // (tests/unit/tabular_agents_test.cc); 2000 leaves room.
   constexpr int kEpisodes = 2000;
   int optimal_seeds = 0;
@@ -288,32 +287,15 @@ TEST_F(LearningTest, ResidualDdpgBeatsThePidOnThePendulumCart) {
 }
 
 // The elevator's figures: |position - setpoint| (observations 1 and 0), and the acceleration
-// (observation 3) except in the jolts no controller can answer in time: the first control
-// period (the car starts at rest with an unknown, unbalanced load) and the period after
-// passengers boarded or left (a load step of up to 1.8 m/s^2).
+// over the last control period (observation 3), on every step.
 double ElevatorError(const StepResult& step) {
   return step.observation.AsDouble(1) - step.observation.AsDouble(0);
 }
-StepFigure ElevatorAccelerationOutsideJolts() {
-  struct Previous {
-    double load = 0.0;
-    bool load_changed = false;
-  };
-  auto previous = std::make_shared<Previous>();
-  return [previous](const StepResult& step) {
-    const double load = step.info.at("load").number_value();
-    const bool first = step.info.at("time").number_value() < 0.15;
-    const bool jolt = first || previous->load_changed;
-    previous->load_changed = !first && load != previous->load;
-    previous->load = load;
-    return jolt ? 0.0 : step.observation.AsDouble(3);
-  };
-}
+double ElevatorAcceleration(const StepResult& step) { return step.observation.AsDouble(3); }
 
 void LearningTest::ExpectElevatorAgentWithinTheMargin(const std::string& agent_name,
                                                       const std::string& env_id, Struct kwargs,
-                                                      const Hyperparameters& hyperparameters,
-                                                      bool check_acceleration) {
+                                                      const Hyperparameters& hyperparameters) {
   kwargs["mode"] = "residual";
   kwargs["action_limit"] = 5.0;
   std::unique_ptr<client::RemoteEnv> env = MakeOrDie(env_id, kwargs);
@@ -333,32 +315,24 @@ void LearningTest::ExpectElevatorAgentWithinTheMargin(const std::string& agent_n
   ASSERT_TRUE(result.ok()) << result.status();
 
   const Tracking learned =
-      MeasureTracking(*eval_env, **agent, 10, ElevatorError, ElevatorAccelerationOutsideJolts());
-  const Tracking pid =
-      MeasureTracking(*pid_env, **agent, 10, ElevatorError, ElevatorAccelerationOutsideJolts());
+      MeasureTracking(*eval_env, **agent, 10, ElevatorError, ElevatorAcceleration);
+  const Tracking pid = MeasureTracking(*pid_env, **agent, 10, ElevatorError, ElevatorAcceleration);
   std::cout << agent_name << " on " << env_id << ": mean |position - setpoint| "
             << learned.mean_error * 1000 << " mm, peak acceleration " << learned.peak
             << " m/s^2; pid alone: " << pid.mean_error * 1000 << " mm, " << pid.peak
             << " m/s^2 (ratio " << learned.mean_error / pid.mean_error << ")\n";
   EXPECT_LE(learned.mean_error, 1.2 * pid.mean_error);
-  // The issue asks DDPG for accelerations inside 1.5 m/s^2, but the PID's own recovery from a
-  // load step peaks at 1.76 on these episodes, and a 5 N m correction moves the car by
-  // 0.3 m/s^2 at most: the agent must not be harsher than the PID. (DQN's corrections jump
-  // between levels 1 N m apart; its peak is reported, not checked.)
-  if (check_acceleration) {
-    EXPECT_LE(learned.peak, pid.peak + 0.1);
-  }
+  // A ride inside 1.5 m/s^2, as the issue asks of DDPG (and DQN gives too).
+  EXPECT_LE(learned.peak, 1.5);
 }
 
 TEST_F(LearningTest, ResidualDqnOnTheElevatorTracksWithinTwentyPercentOfThePid) {
   ExpectElevatorAgentWithinTheMargin("dqn", "ElevatorDiscrete-v0", {{"torque_step", 1.0}},
-                                     Tuned("dqn", "ElevatorDiscrete-v0"),
-                                     /*check_acceleration=*/false);
+                                     Tuned("dqn", "ElevatorDiscrete-v0"));
 }
 
 TEST_F(LearningTest, ResidualDdpgOnTheElevatorTracksWithinTwentyPercentOfThePid) {
-  ExpectElevatorAgentWithinTheMargin("ddpg", "Elevator-v0", {}, Tuned("ddpg", "Elevator-v0"),
-                                     /*check_acceleration=*/true);
+  ExpectElevatorAgentWithinTheMargin("ddpg", "Elevator-v0", {}, Tuned("ddpg", "Elevator-v0"));
 }
 
 }  // namespace

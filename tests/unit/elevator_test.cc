@@ -237,40 +237,69 @@ TEST(ElevatorModelTest, LoadChangesTakeEffect) {
 }
 
 TEST(ElevatorTest, PassengersChangeAtEachStopAsDrawnFromTheSeed) {
-  auto env = MakeEnv();
-  for (uint64_t seed : {0u, 1u, 7u}) {
-    // The documented draws: n0, then per later stop leaving and boarding.
-    Rng rng(seed);
-    std::vector<int> expected = {static_cast<int>(rng.Integers(0, 9))};
-    for (int stop = 1; stop < 5; ++stop) {
-      int n = expected.back();
-      n -= static_cast<int>(rng.Integers(0, n + 1));
-      n += static_cast<int>(rng.Integers(0, 8 - n + 1));
-      expected.push_back(n);
+  // boarding_time 2 (the default): the load moves linearly to the stop's over 2 s; 0: at once.
+  for (double boarding_time : {2.0, 0.0}) {
+    auto env = MakeEnv({{"boarding_time", Value(boarding_time)}});
+    for (uint64_t seed : {0u, 1u, 7u}) {
+      // The documented draws: n0, then per later stop leaving and boarding.
+      Rng rng(seed);
+      std::vector<int> expected = {static_cast<int>(rng.Integers(0, 9))};
+      for (int stop = 1; stop < 5; ++stop) {
+        int n = expected.back();
+        n -= static_cast<int>(rng.Integers(0, n + 1));
+        n += static_cast<int>(rng.Integers(0, 8 - n + 1));
+        expected.push_back(n);
+      }
+      const ResetResult reset = ResetOrDie(*env, seed);
+      EXPECT_EQ(env->passengers().counts(), expected);
+      EXPECT_EQ(reset.info.at("passengers").number_value(), expected[0]);
+      // Boarding starts halfway through each dwell: 21.5, 40.5, 50.5 and 63.5 s.
+      const std::vector<double> boarding = {21.5, 40.5, 50.5, 63.5};
+      for (int i = 1; i < 5; ++i) {
+        EXPECT_NEAR(env->schedule().BoardingTime(i), boarding[i - 1], 1e-9);
+      }
+      for (int k = 1; k <= kEpisodeSteps; ++k) {
+        const StepResult step = StepOrDie(*env, Torque(0));
+        const double t = k * kDt;
+        const int stops = static_cast<int>(std::count_if(boarding.begin(), boarding.end(),
+                                                         [&](double b) { return b <= t + 1e-9; }));
+        double aboard = expected[stops];
+        if (stops > 0 && t < boarding[stops - 1] + boarding_time - 1e-9) {
+          const double fraction = (t - boarding[stops - 1]) / boarding_time;
+          aboard = expected[stops - 1] + (expected[stops] - expected[stops - 1]) * fraction;
+        }
+        ASSERT_EQ(step.info.at("passengers").number_value(), expected[stops]) << "t " << t;
+        ASSERT_NEAR(step.info.at("load").number_value(), aboard * 75.0, 1e-9) << "t " << t;
+        ASSERT_NEAR(env->model().load(), aboard * 75.0, 1e-9) << "t " << t;
+      }
     }
-    const ResetResult reset = ResetOrDie(*env, seed);
-    EXPECT_EQ(env->passengers().counts(), expected);
-    EXPECT_EQ(reset.info.at("passengers").number_value(), expected[0]);
-    // Boarding halfway through each dwell: 21.5, 40.5, 50.5 and 63.5 s.
-    const std::vector<double> boarding = {21.5, 40.5, 50.5, 63.5};
-    for (int i = 1; i < 5; ++i) EXPECT_NEAR(env->schedule().BoardingTime(i), boarding[i - 1], 1e-9);
-    for (int k = 1; k <= kEpisodeSteps; ++k) {
-      const StepResult step = StepOrDie(*env, Torque(0));
-      const double t = k * kDt;
-      const int stops = static_cast<int>(
-          std::count_if(boarding.begin(), boarding.end(), [&](double b) { return b <= t + 1e-9; }));
-      ASSERT_EQ(step.info.at("passengers").number_value(), expected[stops]) << "t " << t;
-      ASSERT_EQ(step.info.at("load").number_value(), expected[stops] * 75.0) << "t " << t;
-      ASSERT_EQ(env->model().load(), expected[stops] * 75.0) << "t " << t;
+    EXPECT_EQ(ResetOrDie(*env, 5, {{"passengers", Value(3)}}).info.at("load").number_value(),
+              225.0);
+  }
+}
+
+TEST(ElevatorTest, BoardingTakesAtMostHalfTheDwell) {
+  // A 1 s dwell leaves 0.5 s for boarding: every load is whole 0.5 s after its boarding time.
+  auto env = MakeEnv({{"dwell_time", Value(1.0)}, {"boarding_time", Value(10.0)}});
+  ResetOrDie(*env, 3);
+  const FloorSchedule& schedule = env->schedule();
+  const std::vector<int>& counts = env->passengers().counts();
+  ASSERT_NE(counts, std::vector<int>(counts.size(), counts[0]));  // Some stop changes the load.
+  for (int k = 1; k <= kEpisodeSteps; ++k) {
+    const StepResult step = StepOrDie(*env, Torque(0));
+    const double t = k * kDt;
+    for (int i = 1; i < 5; ++i) {
+      if (t >= schedule.BoardingTime(i) + 0.5 - 1e-9 && t < schedule.DepartureTime(i) + 1e-9) {
+        ASSERT_NEAR(step.info.at("load").number_value(), counts[i] * 75.0, 1e-9) << "t " << t;
+      }
     }
   }
-  EXPECT_EQ(ResetOrDie(*env, 5, {{"passengers", Value(3)}}).info.at("load").number_value(), 225.0);
 }
 
 TEST(ElevatorTest, PidVisitsEveryFloorAndSetsTheBaseline) {
   auto env = MakeEnv({{"mode", Value("pid")}});
   const FloorSchedule& schedule = env->schedule();
-  double total = 0.0, worst = 0.0;
+  double total = 0.0, worst = 0.0, peak_acceleration = 0.0;
   for (uint64_t seed = 0; seed < 10; ++seed) {
     ResetOrDie(*env, seed);
     double episode_return = 0.0;
@@ -279,6 +308,7 @@ TEST(ElevatorTest, PidVisitsEveryFloorAndSetsTheBaseline) {
       // The action is ignored in pid mode.
       const StepResult step = StepOrDie(*env, Torque(k % 2 ? 50 : -50));
       episode_return += step.reward;
+      peak_acceleration = std::max(peak_acceleration, std::abs(Obs(step.observation, 3)));
       const double t = k * kDt;
       for (int i = 0; i < 5; ++i) {
         if (t < schedule.ArrivalTime(i) || t > schedule.DepartureTime(i)) continue;
@@ -292,9 +322,26 @@ TEST(ElevatorTest, PidVisitsEveryFloorAndSetsTheBaseline) {
     std::printf("pid seed %d: return %.3f\n", static_cast<int>(seed), episode_return);
     total += episode_return;
   }
-  std::printf("pid baseline: mean return over seeds 0-9 %.3f, worst dwell error %.4f m\n",
-              total / 10, worst);
-  EXPECT_NEAR(total / 10, -18.12, 0.05);  // The documented baseline.
+  std::printf(
+      "pid baseline: mean return over seeds 0-9 %.3f, worst dwell error %.4f m, peak "
+      "acceleration %.3f m/s^2\n",
+      total / 10, worst, peak_acceleration);
+  EXPECT_NEAR(total / 10, -15.93, 0.05);  // The documented baseline.
+  // Pre-torque at the start and passengers crossing one after another keep the ride smooth.
+  EXPECT_LT(peak_acceleration, 1.0);
+}
+
+TEST(ElevatorTest, TheDrivePreTorquesWithTheHoldingTorque) {
+  // Empty, the car is 300 kg lighter than the counterweight; full, 300 kg heavier: holding it
+  // takes -+300 g r / N = -+29.43 N m, which the PID commands from its first step on.
+  auto env = MakeEnv({{"mode", Value("pid")}});
+  for (int passengers : {0, 8}) {
+    ResetOrDie(*env, 0, {{"passengers", Value(passengers)}});
+    const StepResult step = StepOrDie(*env, Torque(0));
+    const double holding = (passengers == 0 ? -1 : 1) * 300 * 9.81 * 0.2 / 20;
+    EXPECT_NEAR(step.info.at("pid_torque").number_value(), holding, 0.01) << passengers;
+    EXPECT_LT(std::abs(Obs(step.observation, 3)), 0.01) << passengers;
+  }
 }
 
 TEST(ElevatorTest, PidAndResidualModes) {

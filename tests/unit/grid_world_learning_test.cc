@@ -20,9 +20,11 @@
 //    tries whichever looks worse only epsilon / 4 of the time and still fails on such near
 //    ties after 2,000,000 episodes; softmax tries both about evenly and the mines almost never.
 //    That sample count is what the robot's budget pays for.
-//  - The agent and the environment get different seeds: both draw from PCG64 seeded the same
-//    way, so with one seed the environment's slip draw each step is the agent's softmax draw of
-//    that step, and the agent learns a world whose slips follow its choices.
+//  - The agent and its environments get the same seed, as gymrpc-train gives them: the agent's
+//    generators draw from streams of their own (client_cpp/agents/rng_streams.h). When its
+//    exploration drew from Rng(seed) itself, the environment's slip draw each step was the
+//    agent's softmax draw of that step, and the agent learned a world whose slips followed its
+//    choices.
 // Measured, with agent seed k and environment seed k + 1000, the greedy policy checked against
 // the planner every 500 episodes (k = 1..20), the last check at which some k still failed: 3x4
 // with slip 49,000 episodes, 3x4-pit10 with slip 8,500, 4x4 with slip 3,000, the robot 6,500,
@@ -52,8 +54,7 @@ namespace gymrpc::agents {
 namespace {
 
 constexpr double kDiscount = 0.9;
-constexpr uint64_t kAgentSeed = 1;
-constexpr uint64_t kEnvSeed = 2;
+constexpr uint64_t kSeed = 1;
 
 // V^pi(s) for a deterministic policy, by iterating its Bellman equation to convergence.
 std::vector<double> EvaluatePolicy(const TransitionModel& model,
@@ -119,10 +120,10 @@ TEST_P(GridWorldLearningTest, QLearningsGreedyPolicyIsWorthThePlannersFromEveryC
                                    {"temperature_min", "20"},
                                    {"temperature_decay", "0.0001"}});
   absl::StatusOr<std::unique_ptr<Agent>> agent = MakeAgent(
-      "q_learning", env->observation_space(), env->action_space(), hyperparameters, kAgentSeed);
+      "q_learning", env->observation_space(), env->action_space(), hyperparameters, kSeed);
   ASSERT_TRUE(agent.ok()) << agent.status();
   ASSERT_TRUE(train::Train(*env, *eval_env, **agent,
-                           {.max_episodes = param.episodes, .seed = kEnvSeed, .eval_episodes = 1})
+                           {.max_episodes = param.episodes, .seed = kSeed, .eval_episodes = 1})
                   .ok());
 
   std::vector<int64_t> greedy(model.num_states());
