@@ -24,6 +24,7 @@
 #include "envs/vector_env.h"
 #include "gymrpc/v1/env_service.pb.h"
 #include "wire/convert.h"
+#include "wire/packed_infos.h"
 
 namespace gymrpc::bench {
 namespace {
@@ -78,13 +79,14 @@ absl::Status TimeInto(const std::function<absl::Status()>& fn, std::vector<doubl
   return absl::OkStatus();
 }
 
+// The answer as the server sends it to RemoteVectorEnv, which asks for packed infos.
 v1::VectorStepResponse VectorStepResponseOf(const VectorStepResult& result) {
   v1::VectorStepResponse response;
   wire::TensorToProto(result.observations, response.mutable_observations());
   for (double reward : result.rewards) response.add_rewards(reward);
   for (bool terminated : result.terminated) response.add_terminated(terminated);
   for (bool truncated : result.truncated) response.add_truncated(truncated);
-  for (const Struct& info : result.infos) wire::StructToProto(info, response.add_infos());
+  wire::PackInfos(result.infos, response.mutable_packed_infos(), response.mutable_infos());
   return response;
 }
 

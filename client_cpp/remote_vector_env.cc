@@ -5,6 +5,7 @@
 #include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
+#include "wire/packed_infos.h"
 
 namespace gymrpc::client {
 namespace {
@@ -21,14 +22,6 @@ v1::AutoresetMode AutoresetModeToProto(AutoresetMode mode) {
   return v1::AUTORESET_MODE_UNSPECIFIED;
 }
 
-std::vector<Struct> InfosFromProto(
-    const google::protobuf::RepeatedPtrField<google::protobuf::Struct>& infos) {
-  std::vector<Struct> out;
-  out.reserve(infos.size());
-  for (const google::protobuf::Struct& info : infos) out.push_back(wire::StructFromProto(info));
-  return out;
-}
-
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> RemoteVectorEnv::Make(
@@ -39,6 +32,9 @@ absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> RemoteVectorEnv::Make(
   wire::StructToProto(kwargs, request.mutable_kwargs());
   request.set_num_envs(num_envs);
   request.set_autoreset_mode(AutoresetModeToProto(options.autoreset_mode));
+  // Packed infos cost a tensor per key rather than a Struct per copy; an old server ignores
+  // the field and answers per copy, which UnpackInfos reads as well.
+  request.set_pack_infos(true);
   if (options.max_episode_steps) request.set_max_episode_steps(*options.max_episode_steps);
   auto stub = v1::EnvService::NewStub(channel);
   ASSIGN_OR_RETURN(v1::MakeResponse response, CallMake(*stub, request, options.timeout));
@@ -105,7 +101,9 @@ absl::StatusOr<VectorResetResult> RemoteVectorEnv::Reset(std::optional<uint64_t>
   }
   ASSIGN_OR_RETURN(Tensor observations,
                    wire::TensorFromProto(response->observations(), "observations"));
-  return VectorResetResult{std::move(observations), InfosFromProto(response->infos())};
+  ASSIGN_OR_RETURN(std::vector<Struct> infos,
+                   wire::UnpackInfos(response->packed_infos(), response->infos(), num_envs_));
+  return VectorResetResult{std::move(observations), std::move(infos)};
 }
 
 absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
@@ -127,11 +125,13 @@ absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
   }
   ASSIGN_OR_RETURN(Tensor observations,
                    wire::TensorFromProto(response->observations(), "observations"));
+  ASSIGN_OR_RETURN(std::vector<Struct> infos,
+                   wire::UnpackInfos(response->packed_infos(), response->infos(), num_envs_));
   VectorStepResult result{std::move(observations),
                           {response->rewards().begin(), response->rewards().end()},
                           {response->terminated().begin(), response->terminated().end()},
                           {response->truncated().begin(), response->truncated().end()},
-                          InfosFromProto(response->infos())};
+                          std::move(infos)};
   const size_t n = static_cast<size_t>(num_envs_);
   if (result.rewards.size() != n || result.terminated.size() != n || result.truncated.size() != n ||
       result.infos.size() != n) {

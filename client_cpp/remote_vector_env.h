@@ -1,7 +1,9 @@
 // RemoteVectorEnv: a vector environment that lives in a gymrpc-server (gymnasium.make_vec):
 // num_envs copies of one environment, reset and stepped together in one call each, the copies
 // stepping in parallel on the server. Observations travel packed, as one tensor of shape
-// (num_envs, *single shape); see envs/vector_env.h for the autoreset modes.
+// (num_envs, *single shape), and so do the infos' keys of numbers and bools, one tensor per key
+// (wire/packed_infos.h), turned back into one Struct per copy; see envs/vector_env.h for the
+// autoreset modes.
 //
 //   auto envs = gymrpc::client::RemoteVectorEnv::Make(channel, "CartPole-v1", 16);
 //   auto reset = (*envs)->Reset(/*seed=*/0);          // copy i reset with seed 0 + i

@@ -74,11 +74,12 @@ std::string SessionScript(const v1::EnvSpec& spec) {
          Encode(RequestKind::kSession, step) + Encode(RequestKind::kSession, step);
 }
 
-std::string VectorScript(const v1::EnvSpec& spec) {
+std::string VectorScript(const v1::EnvSpec& spec, bool pack_infos) {
   constexpr int kCopies = 2;
   v1::MakeRequest make;
   make.set_env_id(spec.id());
   make.set_num_envs(kCopies);
+  make.set_pack_infos(pack_infos);
   v1::VectorResetRequest reset;
   reset.set_seed(3);
   v1::VectorStepRequest step;
@@ -109,7 +110,8 @@ int main(int argc, char** argv) {
     const std::pair<const char*, std::string> scripts[] = {
         {"single", fuzz::SingleScript(spec)},
         {"session", fuzz::SessionScript(spec)},
-        {"vector", fuzz::VectorScript(spec)},
+        {"vector", fuzz::VectorScript(spec, /*pack_infos=*/false)},
+        {"vector_packed", fuzz::VectorScript(spec, /*pack_infos=*/true)},
     };
     for (const auto& [kind, script] : scripts) {
       std::ofstream(std::string(argv[1]) + "/" + spec.id() + "-" + kind, std::ios::binary)

@@ -7,6 +7,7 @@
 #include "common/status_macros.h"
 #include "glog/logging.h"
 #include "wire/convert.h"
+#include "wire/packed_infos.h"
 
 namespace gymrpc::server {
 namespace {
@@ -78,6 +79,17 @@ absl::StatusOr<envs::VectorEnv*> VectorEnvOf(const Session& session, absl::strin
                    call));
 }
 
+// The copies' infos into a vector answer: packed per key when its client asked at Make, with no
+// per-copy Struct for the keys that pack; otherwise one Struct per copy, as old clients read.
+template <typename VectorResponse>
+void InfosToProto(const std::vector<Struct>& infos, bool pack, VectorResponse* response) {
+  if (pack) {
+    wire::PackInfos(infos, response->mutable_packed_infos(), response->mutable_infos());
+    return;
+  }
+  for (const Struct& info : infos) wire::StructToProto(info, response->add_infos());
+}
+
 absl::StatusOr<AutoresetMode> AutoresetModeFromProto(v1::AutoresetMode mode) {
   switch (mode) {
     case v1::AUTORESET_MODE_UNSPECIFIED:
@@ -133,6 +145,10 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
     return absl::InvalidArgumentError(
         "autoreset_mode applies to vector environments: set num_envs too, or leave it unset");
   }
+  if (request.pack_infos()) {
+    return absl::InvalidArgumentError(
+        "pack_infos applies to vector environments: set num_envs too, or leave it false");
+  }
   ASSIGN_OR_RETURN(std::unique_ptr<envs::Env> env,
                    registry_.Make(request.env_id(), wire::StructFromProto(request.kwargs()),
                                   request.render_mode(), max_episode_steps));
@@ -183,7 +199,8 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
                           wire::StructFromProto(request.kwargs()), max_episode_steps, mode, pool_));
   SpecToProto(spec, vector_env->single_observation_space(), vector_env->single_action_space(),
               /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
-  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec.id, std::move(vector_env), caller));
+  ASSIGN_OR_RETURN(std::string handle,
+                   sessions_.Add(spec.id, std::move(vector_env), caller, request.pack_infos()));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
   response->set_handle(std::move(handle));
   response->set_num_envs(num_envs);
@@ -293,7 +310,7 @@ absl::Status EnvHandlers::VectorResetHandle(const std::string& caller, const std
   ASSIGN_OR_RETURN(VectorResetResult result,
                    vector_env->Reset(seed, options, mask.empty() ? nullptr : &mask));
   wire::TensorToProto(result.observations, response->mutable_observations());
-  for (const Struct& info : result.infos) wire::StructToProto(info, response->add_infos());
+  InfosToProto(result.infos, session->pack_infos, response);
   return absl::OkStatus();
 }
 
@@ -319,7 +336,7 @@ absl::Status EnvHandlers::VectorStepHandle(const std::string& caller, const std:
   response->mutable_rewards()->Add(result.rewards.begin(), result.rewards.end());
   for (bool terminated : result.terminated) response->add_terminated(terminated);
   for (bool truncated : result.truncated) response->add_truncated(truncated);
-  for (const Struct& info : result.infos) wire::StructToProto(info, response->add_infos());
+  InfosToProto(result.infos, session->pack_infos, response);
   return absl::OkStatus();
 }
 

@@ -60,8 +60,8 @@ absl::StatusOr<std::string> SessionStore::Add(std::string env_id, std::unique_pt
 
 absl::StatusOr<std::string> SessionStore::Add(std::string env_id,
                                               std::unique_ptr<envs::VectorEnv> env,
-                                              std::string owner) {
-  auto session = std::make_shared<Session>(std::move(env_id), std::move(env));
+                                              std::string owner, bool pack_infos) {
+  auto session = std::make_shared<Session>(std::move(env_id), std::move(env), pack_infos);
   session->owner = std::move(owner);
   return AddSession(std::move(session));
 }

@@ -27,8 +27,8 @@ namespace gymrpc::server {
 struct Session {
   Session(std::string id, std::unique_ptr<envs::Env> e)
       : env_id(std::move(id)), env(std::move(e)) {}
-  Session(std::string id, std::unique_ptr<envs::VectorEnv> v)
-      : env_id(std::move(id)), vector_env(std::move(v)) {}
+  Session(std::string id, std::unique_ptr<envs::VectorEnv> v, bool pack)
+      : env_id(std::move(id)), pack_infos(pack), vector_env(std::move(v)) {}
 
   // The environments it holds, against --max_envs.
   size_t copies() const { return vector_env ? static_cast<size_t>(vector_env->num_envs()) : 1; }
@@ -36,6 +36,9 @@ struct Session {
   const std::string env_id;
   // The identity of the client that made it (authenticator.h); only that client may use it.
   std::string owner;
+  // A vector environment's answers carry its copies' infos packed per key
+  // (MakeRequest.pack_infos, wire/packed_infos.h).
+  const bool pack_infos = false;
   std::mutex mu;
   std::unique_ptr<envs::Env> env;
   std::unique_ptr<envs::VectorEnv> vector_env;
@@ -65,11 +68,11 @@ class SessionStore {
   SessionStore& operator=(const SessionStore&) = delete;
 
   // Stores `env`, owned by `owner`, and returns its new handle; ResourceExhausted when the
-  // store is full.
+  // store is full. A vector environment's `pack_infos` is Session::pack_infos.
   absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::Env> env,
                                   std::string owner = "");
   absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::VectorEnv> env,
-                                  std::string owner = "");
+                                  std::string owner = "", bool pack_infos = false);
   // The session of `handle`, marked as used now; NotFound for a handle never made, closed, or
   // closed for being idle (the message says which, as far as the store remembers);
   // PermissionDenied, marking nothing, when `caller` is not its owner.

@@ -7,8 +7,10 @@ VectorEnv API (gymnasium.make_vec(env_id, num_envs, vectorization_mode="sync") o
         envs.action_space.sample())
 
 The copies step together in one VectorStep call, in parallel on the server, and observations
-travel packed as one tensor. Infos are batched as Gymnasium batches them (vector_info.py). The
-copies do not render.
+travel packed as one tensor. Infos are batched as Gymnasium batches them (vector_info.py): the
+server packs each key of numbers or bools into one tensor over the copies (MakeRequest's
+pack_infos), which becomes its array as it is, and sends the rest per copy. The copies do not
+render.
 """
 
 from __future__ import annotations
@@ -81,7 +83,8 @@ class RemoteVectorEnv(compat.VectorEnv):
         try:
             request = env_service_pb2.MakeRequest(env_id=env_id, num_envs=int(num_envs),
                                                   autoreset_mode=_WIRE_AUTORESET[mode.value],
-                                                  kwargs=structs.to_struct(kwargs))
+                                                  kwargs=structs.to_struct(kwargs),
+                                                  pack_infos=True)
             if max_episode_steps is not None:
                 request.max_episode_steps = max_episode_steps
             self._make_request = request  # what reconnect() sends again
@@ -132,8 +135,7 @@ class RemoteVectorEnv(compat.VectorEnv):
                                  f"not {mask.dtype} of shape {mask.shape}")
             request.reset_mask.extend(mask.tolist())
         response = self._call("VectorReset", request)
-        return (tensors.to_numpy(response.observations),
-                self._batch_infos(response.infos))
+        return (tensors.to_numpy(response.observations), self._batch_infos(response))
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
@@ -147,7 +149,7 @@ class RemoteVectorEnv(compat.VectorEnv):
                 np.array(response.rewards, dtype=np.float64),
                 np.array(response.terminated, dtype=np.bool_),
                 np.array(response.truncated, dtype=np.bool_),
-                self._batch_infos(response.infos))
+                self._batch_infos(response))
 
     def render(self) -> None:
         """The copies of a vector environment do not render."""
@@ -208,12 +210,33 @@ class RemoteVectorEnv(compat.VectorEnv):
                              f"[s, s + 1, ...], not {seeds}")
         return first
 
-    def _batch_infos(self, infos: Any) -> dict[str, Any]:
-        per_copy = [structs.info_from_struct(info) for info in infos]
+    def _batch_infos(self, response: Any) -> dict[str, Any]:
+        """The batched infos of a VectorReset or VectorStep answer: the keys left per copy
+        batched one copy at a time, the packed ones taken as the arrays they are."""
+        per_copy = [structs.info_from_struct(info) for info in response.infos]
         for info in per_copy:
             if "final_obs" in info:
                 info["final_obs"] = self._single_observation(info["final_obs"])
-        return vector_info.batch_infos(per_copy, self.num_envs)
+        infos = vector_info.batch_infos(per_copy, self.num_envs)
+        for packed in response.packed_infos:
+            values = tensors.to_numpy(packed.values)
+            present = (np.array(packed.present, dtype=np.bool_) if packed.present
+                       else np.ones(self.num_envs, dtype=np.bool_))
+            if values.shape[:1] != (self.num_envs,) or present.shape != (self.num_envs,):
+                raise ValueError(f"packed info {packed.key!r} has shape {values.shape} and "
+                                 f"{present.size} flags for {self.num_envs} copies")
+            if packed.key == "final_obs":
+                values = self._final_observations(values, present)
+            vector_info.add_packed(infos, packed.key, values, present)
+        return infos
+
+    def _final_observations(self, values: np.ndarray, present: np.ndarray) -> np.ndarray:
+        """Packed final observations as Gymnasium keeps them: an object array of the copies'
+        observations, None for the copies whose episode did not end."""
+        observations = np.full(self.num_envs, fill_value=None, dtype=object)
+        for index in np.flatnonzero(present):
+            observations[index] = self._single_observation(values[index])
+        return observations
 
     def _single_observation(self, value: Any) -> Any:
         """A final observation (nested lists of numbers in the info) as reset returns one."""

@@ -1,9 +1,10 @@
 """Per-copy info dicts -> one batched info dict, as Gymnasium's vector environments return it.
 
-The server answers a vector call with one info per copy; Gymnasium 1.x gives the caller one
-dict instead, where info[key] is an array with an entry per copy and info["_" + key] says which
-copies have that key (VectorEnv._add_info). CleanRL reads it that way, e.g.
-info["final_info"]["episode"] behind the mask info["_final_info"].
+Gymnasium 1.x gives the caller one dict, where info[key] is an array with an entry per copy and
+info["_" + key] says which copies have that key (VectorEnv._add_info). CleanRL reads it that
+way, e.g. info["final_info"]["episode"] behind the mask info["_final_info"]. The server sends
+the keys of numbers and bools already batched, one tensor each (add_packed), and the others one
+info per copy (batch_infos).
 """
 
 from __future__ import annotations
@@ -55,4 +56,18 @@ def batch_infos(per_copy: list[dict[str, Any]], num_envs: int) -> dict[str, Any]
     infos: dict[str, Any] = {}
     for index, info in enumerate(per_copy):
         add_info(infos, info, index, num_envs)
+    return infos
+
+
+def add_packed(infos: dict[str, Any], key: str, values: np.ndarray,
+               present: np.ndarray) -> dict[str, Any]:
+    """Adds a key that arrived batched (values: one row per copy, zeros where `present` is
+    False) to `infos` (in place) and returns it, with the dtypes batch_infos gives the same
+    values from per-copy infos: float64 for numbers (a Struct number is a double, whether it
+    travelled packed as int64 or float64), int8 for "action_mask", bool for bools; an object
+    array (final observations) is kept as it is.
+    """
+    if values.dtype != np.bool_ and values.dtype != object:
+        values = values.astype(np.int8 if key == "action_mask" else np.float64, copy=False)
+    infos[key], infos[f"_{key}"] = values, present
     return infos

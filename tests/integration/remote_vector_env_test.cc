@@ -1,6 +1,7 @@
 // RemoteVectorEnv against the real server: a vector environment over the wire, unary or on a
 // Session stream, gives what the same vector environment gives in-process, in every autoreset
-// mode; and the mistakes of mixing vector and single calls are refused with the right codes.
+// mode; infos travel packed only to the clients that ask; and the mistakes of mixing vector and
+// single calls are refused with the right codes.
 #include "client_cpp/remote_vector_env.h"
 
 #include <gmock/gmock.h>
@@ -11,16 +12,19 @@
 #include <string>
 
 #include "client_cpp/remote_env.h"
+#include "client_cpp/unary_call.h"
 #include "common/rng.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
 #include "envs/vector_env.h"
 #include "tests/integration/shared_server_test.h"
+#include "wire/packed_infos.h"
 
 namespace gymrpc::client {
 namespace {
 
+using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 class RemoteVectorEnvTest : public testing::SharedServerTest {
@@ -129,6 +133,59 @@ TEST_F(RemoteVectorEnvTest, CopyIIsTheSingleEnvironmentSeededWithSeedPlusI) {
   }
 }
 
+TEST_F(RemoteVectorEnvTest, InfosArePackedOnlyForTheClientsThatAsk) {
+  constexpr int kCopies = 3;
+  auto stub = v1::EnvService::NewStub(*channel_);
+  const auto make = [&](bool pack_infos) {
+    grpc::ClientContext context;
+    v1::MakeRequest request;
+    request.set_env_id("Taxi-v3");
+    request.set_num_envs(kCopies);
+    request.set_pack_infos(pack_infos);
+    v1::MakeResponse response;
+    EXPECT_TRUE(stub->Make(&context, request, &response).ok());
+    return response.handle();
+  };
+  const auto reset = [&](const std::string& handle) {
+    grpc::ClientContext context;
+    v1::VectorResetRequest request;
+    request.set_handle(handle);
+    request.set_seed(5);
+    v1::VectorResetResponse response;
+    EXPECT_TRUE(stub->VectorReset(&context, request, &response).ok());
+    return response;
+  };
+  // A client written before pack_infos gets every key of every copy in its Struct.
+  const std::string old_handle = make(false);
+  const v1::VectorResetResponse per_copy = reset(old_handle);
+  EXPECT_EQ(per_copy.packed_infos_size(), 0);
+  ASSERT_EQ(per_copy.infos_size(), kCopies);
+  for (const google::protobuf::Struct& info : per_copy.infos()) {
+    EXPECT_EQ(info.fields().count("prob"), 1);
+    EXPECT_EQ(info.fields().count("action_mask"), 1);
+  }
+  // One that asks gets Taxi's two keys as a tensor each, and no Struct at all.
+  const std::string packed_handle = make(true);
+  const v1::VectorResetResponse packed = reset(packed_handle);
+  EXPECT_EQ(packed.infos_size(), 0);
+  ASSERT_EQ(packed.packed_infos_size(), 2);
+  const v1::PackedInfo& mask = packed.packed_infos(0);
+  EXPECT_EQ(mask.key(), "action_mask");
+  EXPECT_EQ(mask.values().dtype(), v1::DTYPE_INT64);
+  EXPECT_THAT(mask.values().shape(), ElementsAre(kCopies, 6));
+  EXPECT_EQ(packed.packed_infos(1).key(), "prob");
+  // The same infos either way.
+  absl::StatusOr<std::vector<Struct>> from_per_copy =
+      wire::UnpackInfos(per_copy.packed_infos(), per_copy.infos(), kCopies);
+  absl::StatusOr<std::vector<Struct>> from_packed =
+      wire::UnpackInfos(packed.packed_infos(), packed.infos(), kCopies);
+  ASSERT_TRUE(from_per_copy.ok() && from_packed.ok())
+      << from_per_copy.status() << from_packed.status();
+  EXPECT_EQ(*from_packed, *from_per_copy);
+  EXPECT_TRUE(CloseHandle(*stub, old_handle, std::chrono::seconds(10)).ok());
+  EXPECT_TRUE(CloseHandle(*stub, packed_handle, std::chrono::seconds(10)).ok());
+}
+
 TEST_F(RemoteVectorEnvTest, MixingVectorAndSingleCallsIsRefused) {
   std::unique_ptr<RemoteVectorEnv> vector = MakeVectorOrDie("Taxi-v3", 2);
   std::unique_ptr<RemoteEnv> single = MakeOrDie("Taxi-v3");
@@ -162,7 +219,8 @@ TEST_F(RemoteVectorEnvTest, MixingVectorAndSingleCallsIsRefused) {
 }
 
 TEST_F(RemoteVectorEnvTest, BadVectorMakesAreRefused) {
-  auto make = [](int n, const std::string& render_mode, v1::AutoresetMode mode, bool vector) {
+  auto make = [](int n, const std::string& render_mode, v1::AutoresetMode mode, bool vector,
+                 bool pack_infos = false) {
     auto stub = v1::EnvService::NewStub(*channel_);
     grpc::ClientContext context;
     v1::MakeRequest request;
@@ -170,6 +228,7 @@ TEST_F(RemoteVectorEnvTest, BadVectorMakesAreRefused) {
     if (vector) request.set_num_envs(n);
     request.set_render_mode(render_mode);
     request.set_autoreset_mode(mode);
+    request.set_pack_infos(pack_infos);
     v1::MakeResponse response;
     return stub->Make(&context, request, &response);
   };
@@ -181,6 +240,10 @@ TEST_F(RemoteVectorEnvTest, BadVectorMakesAreRefused) {
             grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(make(2, "", static_cast<v1::AutoresetMode>(9), true).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
+  const grpc::Status packed_single =
+      make(1, "", v1::AUTORESET_MODE_UNSPECIFIED, false, /*pack_infos=*/true);
+  EXPECT_EQ(packed_single.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(packed_single.error_message(), HasSubstr("pack_infos applies to vector"));
   // The shared server's limit is the default 1,024 copies per vector environment.
   grpc::Status over = make(5000, "", v1::AUTORESET_MODE_UNSPECIFIED, true);
   EXPECT_EQ(over.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);

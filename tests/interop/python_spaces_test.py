@@ -350,6 +350,28 @@ class VectorInfoTest(unittest.TestCase):
         np.testing.assert_array_equal(infos["final_info"]["_prob"], [False, False, True])
         self.assertEqual(list(infos["label"]), [None, None, "x"])
 
+    def test_packed_keys_get_the_dtypes_per_copy_infos_get(self):
+        present = np.array([True, False, True])
+        infos = vector_info.batch_infos([{"label": "a"}, {}, {}], 3)
+        vector_info.add_packed(infos, "prob", np.array([1, 0, 1], np.int64), present)
+        vector_info.add_packed(infos, "action_mask", np.array([[1, 0], [0, 0], [0, 1]]),
+                               present)
+        vector_info.add_packed(infos, "done", np.array([True, False, False]), present)
+        vector_info.add_packed(infos, "force", np.array([[0.5], [0.0], [-1.5]]), present)
+        self.assertEqual(infos["prob"].dtype, np.float64)
+        np.testing.assert_array_equal(infos["prob"], [1.0, 0.0, 1.0])
+        self.assertEqual((infos["action_mask"].dtype, infos["action_mask"].shape),
+                         (np.int8, (3, 2)))
+        self.assertEqual(infos["done"].dtype, np.bool_)
+        self.assertEqual((infos["force"].dtype, infos["force"].shape), (np.float64, (3, 1)))
+        for key in ("prob", "action_mask", "done", "force"):
+            np.testing.assert_array_equal(infos[f"_{key}"], present)
+        self.assertEqual(list(infos["label"]), ["a", None, None])
+        # What batch_infos makes of the same values, one copy at a time.
+        per_copy = vector_info.batch_infos([{"prob": 1.0}, {}, {"prob": 1.0}], 3)
+        self.assertEqual(per_copy["prob"].dtype, infos["prob"].dtype)
+        np.testing.assert_array_equal(per_copy["prob"], infos["prob"])
+
 
 if __name__ == "__main__":
     unittest.main()

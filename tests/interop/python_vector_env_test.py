@@ -2,8 +2,9 @@
 """RemoteVectorEnv, the Python client's Gymnasium VectorEnv, against the real gymrpc-server.
 
 Batched spaces and arrays, each copy on Gymnasium's trajectory for its seed (seed + i) in every
-autoreset mode, Gymnasium's batched infos with their masks, masked resets, and closing. Run by
-CTest with PYTHONPATH set to the built package and GYMRPC_SERVER to the server binary.
+autoreset mode, Gymnasium's batched infos with their masks (the same from packed infos as from
+per-copy ones), masked resets, and closing. Run by CTest with PYTHONPATH set to the built
+package and GYMRPC_SERVER to the server binary.
 """
 
 import unittest
@@ -12,7 +13,7 @@ import grpc
 import numpy as np
 
 import gymrpc
-from gymrpc import compat
+from gymrpc import compat, tensors
 from gymrpc.v1 import env_service_pb2, env_service_pb2_grpc
 import gymnasium_reference as reference
 from taxi_interop_test import ServerProcess, path_from_env
@@ -127,6 +128,68 @@ class RemoteVectorEnvTest(unittest.TestCase):
         np.testing.assert_array_equal(infos["_prob"], mask)
         with self.assertRaises(ValueError):
             envs.reset(options={"reset_mask": [1, 0, 1]})
+
+    def assert_same_infos(self, got, expected, path="infos"):
+        self.assertEqual(sorted(got), sorted(expected), path)
+        for key, value in expected.items():
+            where = f"{path}[{key!r}]"
+            if isinstance(value, dict):
+                self.assert_same_infos(got[key], value, where)
+                continue
+            self.assertEqual((got[key].dtype, got[key].shape), (value.dtype, value.shape), where)
+            if value.dtype == object:  # final observations, None where there is none
+                for mine, theirs in zip(got[key], value):
+                    self.assertIs(type(mine), type(theirs), where)
+                    np.testing.assert_array_equal(np.asarray(mine, dtype=object),
+                                                  np.asarray(theirs, dtype=object), where)
+            else:
+                np.testing.assert_array_equal(got[key], value, where)
+
+    def test_packed_infos_batch_as_per_copy_infos_do(self):
+        """The client asks for packed infos; batched, they are what the per-copy infos that a
+        client not asking gets would give, masks and same-step final_obs / final_info too."""
+        envs = self.make_vec(autoreset_mode="SameStep", max_episode_steps=5)
+        self.assertTrue(envs._make_request.pack_infos)
+        channel = grpc.insecure_channel(self.target)
+        self.addCleanup(channel.close)
+        stub = env_service_pb2_grpc.EnvServiceStub(channel)
+        handle = stub.Make(env_service_pb2.MakeRequest(
+            env_id="Taxi-v3", num_envs=NUM_ENVS, max_episode_steps=5,
+            autoreset_mode=env_service_pb2.AUTORESET_MODE_SAME_STEP), timeout=10).handle
+        self.addCleanup(stub.Close, env_service_pb2.CloseRequest(handle=handle), timeout=10)
+
+        def reset(**options):
+            mask = options.pop("reset_mask", None)
+            _, infos = envs.reset(seed=7, options=None if mask is None else {"reset_mask": mask})
+            per_copy = stub.VectorReset(env_service_pb2.VectorResetRequest(
+                handle=handle, seed=7, reset_mask=[] if mask is None else mask.tolist()),
+                timeout=10)
+            self.assertEqual(len(per_copy.packed_infos), 0)
+            self.assert_same_infos(infos, envs._batch_infos(per_copy))
+            return infos
+
+        infos = reset()
+        self.assertEqual(infos["prob"].dtype, np.float64)
+        self.assertEqual((infos["action_mask"].dtype, infos["action_mask"].shape),
+                         (np.int8, (NUM_ENVS, 6)))
+        actions = np.random.default_rng(0)
+        finals = 0
+        for step in range(12):
+            if step == 2:
+                # Copy 1 restarts, so its episodes end two steps after the others'.
+                infos = reset(reset_mask=np.array([False, True, False]))
+                np.testing.assert_array_equal(infos["_prob"], [False, True, False])
+            action = actions.integers(6, size=NUM_ENVS)
+            *_, infos = envs.step(action)
+            per_copy = stub.VectorStep(env_service_pb2.VectorStepRequest(
+                handle=handle, actions=tensors.from_numpy(action)), timeout=10)
+            self.assert_same_infos(infos, envs._batch_infos(per_copy))
+            if "final_obs" in infos:
+                finals += 1
+                self.assertEqual(infos["final_obs"].dtype, object)
+                self.assertEqual(sorted(infos["final_info"]), ["_action_mask", "_prob",
+                                                              "action_mask", "prob"])
+        self.assertGreaterEqual(finals, 3)  # at steps 4 and 9 for copies 0 and 2, 6 for copy 1
 
     def test_seeds_and_actions_are_checked(self):
         envs = self.make_vec()
