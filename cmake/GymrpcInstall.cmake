@@ -7,8 +7,11 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS gymrpc-server gymrpc-train gymrpc-health-check
+install(TARGETS gymrpc-server gymrpc-train gymrpc-sweep gymrpc-health-check
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# gymrpc-sweep draws its heatmaps with it (sweep_main.cc looks here when the source tree is gone).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/gymrpc)
 
 set_target_properties(gymrpc_client PROPERTIES EXPORT_NAME client)
 set_target_properties(gymrpc_common PROPERTIES EXPORT_NAME common)

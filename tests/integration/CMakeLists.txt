@@ -47,6 +47,9 @@ gymrpc_add_test(NAME multi_server_vector_env_test SOURCES multi_server_vector_en
 target_compile_definitions(multi_server_vector_env_test
                            PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
 add_dependencies(multi_server_vector_env_test gymrpc-train)
+gymrpc_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS gymrpc_sweep gymrpc_server_process)
+target_compile_definitions(sweep_test PRIVATE GYMRPC_SWEEP_PATH="$<TARGET_FILE:gymrpc-sweep>")
+add_dependencies(sweep_test gymrpc-sweep)
 
 # The agents' learning targets, over the wire (ctest -L learning).
 add_executable(learning_test learning_test.cc)
