@@ -20,6 +20,15 @@ if(GYMRPC_SANITIZE)
   add_link_options(-fsanitize=${GYMRPC_SANITIZE})
 endif()
 
+# The instruction set to compile for (-march=...), e.g. "x86-64-v3" (AVX2 and FMA) or "native";
+# empty: the compiler's default, which every x86-64 CPU runs. Eigen picks its kernels at compile
+# time, so this is what gives the agents' matrix products AVX2; FMA rounds differently, so the
+# learning tests' fixed-seed figures were measured with the default.
+set(GYMRPC_MARCH "" CACHE STRING "Instruction set to compile for (-march=...), e.g. x86-64-v3")
+if(GYMRPC_MARCH)
+  add_compile_options(-march=${GYMRPC_MARCH})
+endif()
+
 # The libFuzzer target (fuzz/); needs clang. Every target gets the fuzzer's coverage
 # instrumentation, so that it sees into the handlers it drives.
 option(GYMRPC_FUZZ "Build the fuzz targets (clang only)" OFF)

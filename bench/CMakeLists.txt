@@ -12,8 +12,8 @@ gymrpc_set_warnings(nn_bench)
 
 # Figures measured against a baseline taken in the same run: percentiles, interleaving, the raw
 # TCP ping-pong, and the JSON every figure is printed as.
-add_library(gymrpc_bench_support figure.cc interleave.cc percentiles.cc print_figures.cc
-                                 resident_memory.cc tcp_ping_pong.cc)
+add_library(gymrpc_bench_support figure.cc interleave.cc latency_figure.cc percentiles.cc
+                                 print_figures.cc resident_memory.cc tcp_ping_pong.cc)
 target_include_directories(gymrpc_bench_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gymrpc_bench_support PUBLIC absl::status absl::statusor absl::strings
                                                   absl::str_format Threads::Threads)
@@ -30,9 +30,35 @@ target_link_libraries(gymrpc_bench_server PUBLIC gymrpc_server_process absl::sta
                                                  absl::statusor absl::strings)
 gymrpc_set_warnings(gymrpc_bench_server)
 
-add_executable(wire_latency_bench wire_latency_bench.cc remote_step_probe.cc wire_figures.cc)
+# The bare gRPC echo, gRPC's own floor under the wire figures: bench/echo.proto's code
+# (generated as proto/CMakeLists.txt generates gymrpc's; included as "echo.pb.h"), and its
+# server, a process of its own as gymrpc-server is, on the server's call plumbing (header-only:
+# server/io_queue.h, server/unary_call.h).
+add_library(gymrpc_bench_echo_proto echo.proto)
+target_link_libraries(gymrpc_bench_echo_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_include_directories(gymrpc_bench_echo_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET gymrpc_bench_echo_proto LANGUAGE cpp
+                  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET gymrpc_bench_echo_proto LANGUAGE grpc
+                  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+                  PLUGIN "protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+                  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+
+add_executable(grpc_echo_server grpc_echo_server_main.cc grpc_echo_server.cc echo_message.cc)
+target_include_directories(grpc_echo_server PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(grpc_echo_server PRIVATE gymrpc_bench_echo_proto absl::statusor
+                                               absl::strings Threads::Threads)
+gymrpc_set_warnings(grpc_echo_server)
+
+add_executable(wire_latency_bench wire_latency_bench.cc remote_step_probe.cc wire_figures.cc
+                                  echo_figures.cc echo_message.cc echo_server_process.cc
+                                  grpc_echo_client.cc grpc_echo_probe.cc)
 target_link_libraries(wire_latency_bench PRIVATE gymrpc_bench_support gymrpc_bench_server
-                                                 gymrpc_client gymrpc_physics gflags)
+                                                 gymrpc_bench_echo_proto gymrpc_client
+                                                 gymrpc_physics gflags)
+target_compile_definitions(wire_latency_bench
+                           PRIVATE GYMRPC_ECHO_SERVER_PATH="$<TARGET_FILE:grpc_echo_server>")
+add_dependencies(wire_latency_bench grpc_echo_server)
 gymrpc_set_warnings(wire_latency_bench)
 
 add_executable(server_memory_bench server_memory_bench.cc memory_figures.cc)
@@ -49,6 +75,8 @@ gymrpc_set_warnings(training_throughput_bench)
 
 add_executable(training_speed_bench training_speed_bench.cc)
 target_link_libraries(training_speed_bench PRIVATE gymrpc_bench_server gymrpc_train gflags)
+# Its figures name the instruction set they were built for.
+target_compile_definitions(training_speed_bench PRIVATE GYMRPC_MARCH="${GYMRPC_MARCH}")
 gymrpc_set_warnings(training_speed_bench)
 
 # Smoke tests, in the normal suite (label `bench`; `ctest -LE bench` leaves them out): a tiny
@@ -61,6 +89,8 @@ if(GYMRPC_SYSTEM_PYTHON)
   add_test(NAME bench.wire_latency_smoke
            COMMAND ${smoke} --expect=unary_step/CartPole-v1 --expect=streaming_step/CartPole-v1
                    --expect=streaming_vs_unary_step/CartPole-v1
+                   --expect=grpc_echo_unary/CartPole-v1 --expect=grpc_echo_stream/CartPole-v1
+                   --expect=streaming_step_vs_grpc_echo/CartPole-v1
                    --expect=vector_step/CartPole-v1_x1 --expect=vector_step/CartPole-v1_x4
                    $<TARGET_FILE:wire_latency_bench> --samples=200 --warmup=20 --block=50
                    --vector_envs=CartPole-v1 --vector_sizes=1,4 --vector_samples=100

@@ -48,6 +48,7 @@ std::string FigureToJson(const Figure& figure) {
       ", \"ratio_p99\": ", JsonNumber(RatioP99(figure)), ", \"samples\": ", figure.samples,
       ", \"baseline\": ", JsonString(figure.baseline), ", \"target_ratio_p50\": ",
       figure.target_ratio_p50 ? JsonNumber(*figure.target_ratio_p50) : "null",
+      ", \"target_note\": ", figure.target_note.empty() ? "null" : JsonString(figure.target_note),
       ", \"higher_is_better\": ", JsonBool(figure.higher_is_better),
       ", \"single_value\": ", JsonBool(figure.single_value), "}");
 }

@@ -9,11 +9,14 @@
 //    "baseline_p50": 13.626, "baseline_p99": 761.211, "ratio_p50": 7.024145,
 //    "ratio_p99": 0.3739423, "samples": 20000,
 //    "baseline": "raw TCP round trip on loopback, 41 B out, 36 B back",
-//    "target_ratio_p50": 2, "higher_is_better": false, "single_value": false}
+//    "target_ratio_p50": 2, "target_note": null, "higher_is_better": false,
+//    "single_value": false}
 // "samples" counts the timed calls of each side (or what the figure's function says it counts);
-// "target_ratio_p50" is null when the figure has no target. A figure with higher_is_better (a
-// rate) meets its target when ratio_p50 is at least the target, not at most; a single_value
-// figure is one measurement a side (a memory size), so p50 and p99 are both that measurement.
+// "target_ratio_p50" is null when the figure has no target, and "target_note" then says, when
+// not null, what the figure is for instead (a floor to compare against, not a goal to meet). A
+// figure with higher_is_better (a rate) meets its target when ratio_p50 is at least the target,
+// not at most; a single_value figure is one measurement a side (a memory size), so p50 and p99
+// are both that measurement.
 #ifndef GYMRPC_BENCH_FIGURE_H_
 #define GYMRPC_BENCH_FIGURE_H_
 
@@ -37,6 +40,9 @@ struct Figure {
   int64_t samples = 0;
   // The figure meets its target when ratio_p50 is at most this (at least, for higher_is_better).
   std::optional<double> target_ratio_p50;
+  // For a figure without a target: what it is for, in a few words ("gRPC's floor"), shown in the
+  // table's target column. Empty: nothing to say.
+  std::string target_note;
   // A rate (steps per second) rather than a cost (time, memory).
   bool higher_is_better = false;
   // One measurement a side: value.p50 == value.p99, and the table shows one row.

@@ -108,10 +108,12 @@ def show_ratio(ratio):
 
 
 def goal(figure, ratio):
-    """The target column: "≤ 2x: met", "≥ 0.8x: missed", or a dash without a target."""
+    """The target column: "≤ 2x: met", "≥ 0.8x: missed", or a dash without a target, with the
+    figure's target_note after it ("— (gRPC's floor)") when it has one."""
     target = figure.get("target_ratio_p50")
     if target is None:
-        return "—"
+        note = figure.get("target_note")
+        return f"— ({note})" if note else "—"
     if figure["higher_is_better"]:
         return f"≥ {target:g}x: {'met' if ratio >= target else 'missed'}"
     return f"≤ {target:g}x: {'met' if ratio <= target else 'missed'}"

@@ -32,6 +32,11 @@ def check(figure):
             return f"expected 0 < {side}p50 <= {side}p99"
     if figure["samples"] <= 0:
         return "no samples"
+    # A note says what a figure without a target is for (bench/figure.h).
+    note = figure.get("target_note")
+    if note is not None and (not isinstance(note, str) or not note
+                             or figure.get("target_ratio_p50") is not None):
+        return "target_note must be null, or a non-empty string on a figure without a target"
     return None
 
 

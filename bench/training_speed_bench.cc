@@ -162,6 +162,13 @@ struct Comparison {
 
 std::string Wire() { return FLAGS_streaming ? ", streaming" : ", unary calls"; }
 
+// The instruction set this bench and the agents in it were compiled for (CMake's GYMRPC_MARCH):
+// Eigen chooses its kernels at compile time.
+std::string Build() {
+  const std::string march = GYMRPC_MARCH;
+  return march.empty() ? "" : absl::StrCat(" (-march=", march, ")");
+}
+
 std::string DqnCollection() {
   return FLAGS_dqn_num_envs > 0
              ? absl::StrCat("a vector environment of ", FLAGS_dqn_num_envs, " copies")
@@ -170,7 +177,7 @@ std::string DqnCollection() {
 
 absl::StatusOr<Comparison> DqnCartPole(const std::string& target) {
   Comparison comparison{
-      .name = "training_speed/dqn_CartPole-v1",
+      .name = absl::StrCat("training_speed/dqn_CartPole-v1", Build()),
       .task = absl::StrCat("DQN (tuned, ", DqnCollection(), " over the wire", Wire(),
                            ") on CartPole-v1 until an "
                            "evaluation of ",
@@ -201,7 +208,7 @@ absl::StatusOr<Comparison> DqnCartPole(const std::string& target) {
 
 absl::StatusOr<Comparison> DdpgPendulum(const std::string& target) {
   Comparison comparison{
-      .name = "training_speed/ddpg_Pendulum-v1",
+      .name = absl::StrCat("training_speed/ddpg_Pendulum-v1", Build()),
       .task = absl::StrCat("DDPG (tuned, one environment over the wire", Wire(),
                            ") on Pendulum-v1 for ", FLAGS_ddpg_steps,
                            " steps, then 10 greedy episodes on fresh seeds; reached: <= -200"),

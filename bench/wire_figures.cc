@@ -14,6 +14,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "bench/latency_figure.h"
 #include "bench/remote_step_probe.h"
 #include "client_cpp/remote_vector_env.h"
 #include "common/rng.h"
@@ -29,20 +30,6 @@
 namespace gymrpc::bench {
 namespace {
 
-Figure TimeFigure(std::string name, InterleavedSamples samples, std::string baseline,
-                  std::optional<double> target_ratio_p50) {
-  const int64_t count = static_cast<int64_t>(samples.subject_us.size());
-  return Figure{
-      .name = std::move(name),
-      .unit = "us",
-      .value = ComputePercentiles(std::move(samples.subject_us)),
-      .baseline = std::move(baseline),
-      .baseline_value = ComputePercentiles(std::move(samples.baseline_us)),
-      .samples = count,
-      .target_ratio_p50 = target_ratio_p50,
-  };
-}
-
 // `kind` Step (named "<kind>_step/<env_id>") against a raw round trip of its messages' sizes.
 absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::string& env_id,
                                             const std::string& kind,
@@ -56,7 +43,7 @@ absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::s
   ASSIGN_OR_RETURN(InterleavedSamples samples,
                    MeasureInterleaved(step->probe(), round_trip, bench.options));
   RETURN_IF_ERROR(step->Close());
-  return TimeFigure(
+  return LatencyFigure(
       absl::StrCat(kind, "_step/", env_id), std::move(samples),
       absl::StrCat("raw TCP round trip on loopback, ", out, " B out, ", back, " B back"),
       target_ratio_p50);
@@ -110,8 +97,8 @@ absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,
                    MeasureInterleaved(streaming->probe(), unary->probe(), bench.options));
   RETURN_IF_ERROR(streaming->Close());
   RETURN_IF_ERROR(unary->Close());
-  return TimeFigure(absl::StrCat("streaming_vs_unary_step/", env_id), std::move(samples),
-                    "unary Step through RemoteEnv, same environment and actions", std::nullopt);
+  return LatencyFigure(absl::StrCat("streaming_vs_unary_step/", env_id), std::move(samples),
+                       "unary Step through RemoteEnv, same environment and actions", std::nullopt);
 }
 
 absl::StatusOr<Figure> VectorStepFigure(const WireBench& bench, const std::string& env_id,

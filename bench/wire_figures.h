@@ -20,6 +20,8 @@ struct WireBench {
   std::string server_target;
   // Connected to a PingPongServer on loopback: the baseline.
   PingPongClient* ping_pong = nullptr;
+  // The bare gRPC echo server (bench/grpc_echo_server.h), "127.0.0.1:PORT": gRPC's floor.
+  std::string echo_target;
   InterleaveOptions options;
 };
 

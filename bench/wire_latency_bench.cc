@@ -1,8 +1,9 @@
 // What a call to gymrpc-server costs over the wire, as ratios against a raw TCP round trip on
 // loopback measured in the same run (the machine is shared; absolute times drift, ratios much
-// less). Starts the real gymrpc-server on 127.0.0.1, port 0, and prints one JSON object per
-// figure on stdout (schema in bench/figure.h). Run: build/bench/wire_latency_bench, or
-// scripts/bench for the whole suite (bench/README.md).
+// less), and what a bare gRPC echo costs, gRPC's floor. Starts the real gymrpc-server and the
+// echo server (bench/grpc_echo_server_main.cc) on 127.0.0.1, port 0, each a process of its own,
+// and prints one JSON object per figure on stdout (schema in bench/figure.h). Run:
+// build/bench/wire_latency_bench, or scripts/bench for the whole suite (bench/README.md).
 #include <iostream>
 #include <memory>
 #include <string>
@@ -11,6 +12,8 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "bench/bench_server.h"
+#include "bench/echo_figures.h"
+#include "bench/echo_server_process.h"
 #include "bench/print_figures.h"
 #include "bench/tcp_ping_pong.h"
 #include "bench/wire_figures.h"
@@ -38,6 +41,11 @@ int main(int argc, char** argv) {
     std::cerr << "cannot start gymrpc-server: " << server.status() << "\n";
     return 1;
   }
+  auto echo_server = gymrpc::bench::EchoServerProcess::Start();
+  if (!echo_server.ok()) {
+    std::cerr << "cannot start the gRPC echo server: " << echo_server.status() << "\n";
+    return 1;
+  }
   auto ping_pong_server = gymrpc::bench::PingPongServer::Start();
   if (!ping_pong_server.ok()) {
     std::cerr << "cannot start the ping-pong server: " << ping_pong_server.status() << "\n";
@@ -51,6 +59,7 @@ int main(int argc, char** argv) {
   const gymrpc::bench::WireBench bench{
       .server_target = (*server)->target(),
       .ping_pong = ping_pong->get(),
+      .echo_target = (*echo_server)->target(),
       .options = {.warmup = FLAGS_warmup, .samples = FLAGS_samples, .block = FLAGS_block},
   };
 
@@ -59,6 +68,9 @@ int main(int argc, char** argv) {
       [&] { return gymrpc::bench::UnaryStepFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::StreamingStepFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::StreamingVsUnaryStepFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::GrpcEchoUnaryFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::GrpcEchoStreamFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::StreamingStepVsGrpcEchoFigure(bench, FLAGS_env); },
   };
   const gymrpc::bench::InterleaveOptions vector_options{
       .warmup = FLAGS_vector_warmup, .samples = FLAGS_vector_samples, .block = FLAGS_vector_block};
@@ -79,9 +91,12 @@ int main(int argc, char** argv) {
   }
   const int failed = gymrpc::bench::PrintFigures("wire_latency_bench", figures);
   if (failed) return failed;
-  if (const absl::Status stopped = gymrpc::bench::StopBenchServer(**server); !stopped.ok()) {
-    std::cerr << stopped << "\n";
-    return 1;
+  for (const absl::Status& stopped :
+       {gymrpc::bench::StopBenchServer(**server), (*echo_server)->Stop()}) {
+    if (!stopped.ok()) {
+      std::cerr << stopped << "\n";
+      return 1;
+    }
   }
   return 0;
 }

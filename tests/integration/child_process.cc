@@ -1,8 +1,12 @@
 #include "tests/integration/child_process.h"
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <unistd.h>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 
 namespace gymrpc::testing {
 
@@ -25,6 +29,26 @@ pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd, int stderr
   if (stderr_fd > STDERR_FILENO && stderr_fd != stdout_fd) close(stderr_fd);
   execv(argv[0], argv.data());
   _exit(127);
+}
+
+absl::StatusOr<std::string> ReadListeningLine(int fd, absl::string_view prefix,
+                                              std::chrono::seconds timeout) {
+  std::string output;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (const size_t end = output.find('\n'); end != std::string::npos) {
+      const std::string line = output.substr(0, end);
+      if (!absl::StartsWith(line, prefix)) break;
+      return line.substr(prefix.size());
+    }
+    pollfd ready{fd, POLLIN, 0};
+    if (poll(&ready, 1, 100) <= 0) continue;
+    char buffer[256];
+    const ssize_t n = read(fd, buffer, sizeof(buffer));
+    if (n <= 0) break;
+    output.append(buffer, static_cast<size_t>(n));
+  }
+  return absl::InternalError(absl::StrCat("did not report listening; it printed: ", output));
 }
 
 }  // namespace gymrpc::testing

@@ -6,8 +6,12 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <string>
 #include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 
 namespace gymrpc::testing {
 
@@ -15,6 +19,12 @@ namespace gymrpc::testing {
 // are not -1. The child is killed (SIGKILL) when the thread that spawned it ends, so spawn from
 // the test's own thread. Returns the child's pid, or -1 if it could not be started.
 pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd = -1, int stderr_fd = -1);
+
+// Reads a server's stdout (`fd`) until its first line and returns what follows `prefix` there
+// (the address it listens on). InternalError, with what it printed, when the line starts
+// otherwise, the server closes its stdout, or `timeout` passes first.
+absl::StatusOr<std::string> ReadListeningLine(int fd, absl::string_view prefix,
+                                              std::chrono::seconds timeout);
 
 }  // namespace gymrpc::testing
 

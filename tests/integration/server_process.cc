@@ -1,7 +1,6 @@
 #include "tests/integration/server_process.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,7 +8,6 @@
 #include <chrono>
 #include <cstdio>
 
-#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "tests/integration/child_process.h"
@@ -32,29 +30,18 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(std::vector<
 
   // Read stdout until the listening line, with a bounded wait.
   constexpr char kPrefix[] = "gymrpc-server listening on ";
-  std::string output;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (const size_t end = output.find('\n'); end != std::string::npos) {
-      const std::string line = output.substr(0, end);
-      if (!absl::StartsWith(line, kPrefix)) break;
-      const std::string target = line.substr(sizeof(kPrefix) - 1);
-      int listening_port = 0;
-      if (!absl::SimpleAtoi(target.substr(target.rfind(':') + 1), &listening_port)) break;
-      return std::unique_ptr<ServerProcess>(new ServerProcess(pid, out[0], target, listening_port));
-    }
-    pollfd fd{out[0], POLLIN, 0};
-    if (poll(&fd, 1, 100) <= 0) continue;
-    char buffer[256];
-    const ssize_t n = read(out[0], buffer, sizeof(buffer));
-    if (n <= 0) break;
-    output.append(buffer, static_cast<size_t>(n));
+  absl::StatusOr<std::string> target = ReadListeningLine(out[0], kPrefix, std::chrono::seconds(30));
+  int listening_port = 0;
+  if (target.ok() && absl::SimpleAtoi(target->substr(target->rfind(':') + 1), &listening_port)) {
+    return std::unique_ptr<ServerProcess>(
+        new ServerProcess(pid, out[0], *std::move(target), listening_port));
   }
   close(out[0]);
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
   return absl::InternalError(
-      absl::StrCat("the server did not report listening; it printed: ", output));
+      absl::StrCat("the server ", target.ok() ? absl::StrCat("listens on a bad address: ", *target)
+                                              : std::string(target.status().message())));
 }
 
 int ServerProcess::Stop() { return End(SIGTERM); }
