@@ -86,6 +86,12 @@ def _numeric_array(value: list[Any]) -> np.ndarray | None:
     return array
 
 
+def info_array_dtype(key: str) -> type:
+    """The dtype of an info's array of numbers: int8 for "action_mask" (Gymnasium's action masks
+    are int8, the type Discrete.sample(mask=...) takes), float64 for every other key."""
+    return np.int8 if key == "action_mask" else np.float64
+
+
 def _info_value(key: str, value: Any) -> Any:
     if isinstance(value, dict):
         return {item_key: _info_value(item_key, item) for item_key, item in value.items()}
@@ -93,8 +99,7 @@ def _info_value(key: str, value: Any) -> Any:
         array = _numeric_array(value)
         if array is None:
             return value
-        # Gymnasium's action masks are int8 arrays, the type Discrete.sample(mask=...) takes.
-        return array.astype(np.int8) if key == "action_mask" else array
+        return array.astype(info_array_dtype(key), copy=False)
     return value
 
 

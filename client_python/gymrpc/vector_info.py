@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from gymrpc import structs
+
 
 def _empty_array(value: Any, num_envs: int) -> np.ndarray:
     """The batch array for a key whose first value is `value` (Gymnasium's rule)."""
@@ -68,6 +70,6 @@ def add_packed(infos: dict[str, Any], key: str, values: np.ndarray,
     array (final observations) is kept as it is.
     """
     if values.dtype != np.bool_ and values.dtype != object:
-        values = values.astype(np.int8 if key == "action_mask" else np.float64, copy=False)
+        values = values.astype(structs.info_array_dtype(key), copy=False)
     infos[key], infos[f"_{key}"] = values, present
     return infos
