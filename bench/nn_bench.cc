@@ -19,10 +19,10 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "client_cpp/nn/adam.h"
-#include "client_cpp/nn/loss.h"
-#include "client_cpp/nn/mlp.h"
 #include "common/rng.h"
+#include "rl/nn/adam.h"
+#include "rl/nn/loss.h"
+#include "rl/nn/mlp.h"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #define GYMRPC_NN_BENCH_COUNT_MALLOC 1

@@ -12,16 +12,16 @@
 
 #include "absl/strings/str_cat.h"
 #include "bench/interleave.h"
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/remote_vector_env.h"
-#include "client_cpp/train/loop.h"
-#include "client_cpp/train/vector_loop.h"
 #include "common/status_macros.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
+#include "rl/train/vector_loop.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::bench {

@@ -18,14 +18,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "bench/bench_server.h"
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/remote_vector_env.h"
-#include "client_cpp/train/loop.h"
-#include "client_cpp/train/vector_loop.h"
 #include "common/status_macros.h"
 #include "gflags/gflags.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
+#include "rl/train/vector_loop.h"
 
 DEFINE_int32(seeds, 5, "training runs of each comparison, seeded 0, 1, ...");
 DEFINE_int64(dqn_max_steps, 50000, "DQN's step budget; a run that does not reach 475 fails");

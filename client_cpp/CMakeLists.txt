@@ -1,5 +1,3 @@
-add_subdirectory(tensorboard)
-
 # The C++ client library: RemoteEnv and RemoteVectorEnv (and their reconnection), vector
 # environments spread over several servers, the agent-facing Env interface, PNG output of frames.
 add_library(gymrpc_client backoff.cc channel.cc multi_server_vector_env.cc png.cc reconnect.cc
@@ -9,64 +7,8 @@ target_link_libraries(gymrpc_client PUBLIC gymrpc_common gymrpc_wire gymrpc_prot
 gymrpc_set_warnings(gymrpc_client)
 add_library(gymrpc::client ALIAS gymrpc_client)
 
-# Neural networks on Eigen: MLP, losses, Adam.
-add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc)
-target_link_libraries(gymrpc_nn PUBLIC gymrpc_common Eigen3::Eigen)
-gymrpc_set_warnings(gymrpc_nn)
-
-# The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
-add_library(gymrpc_agents
-  agents/action_noise.cc
-  agents/agent_file.cc
-  agents/ddpg.cc
-  agents/discretizer.cc
-  agents/dqn.cc
-  agents/exploration.cc
-  agents/hyperparameters.cc
-  agents/make_agent.cc
-  agents/tuned_hyperparameters.cc
-  agents/observation_encoder.cc
-  agents/planning.cc
-  agents/q_learning.cc
-  agents/q_table.cc
-  agents/replay_buffer.cc
-  agents/sarsa.cc
-  agents/schedule.cc
-)
-target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
-gymrpc_set_warnings(gymrpc_agents)
-
-# The training loop and gymrpc-train.
-add_library(gymrpc_train train/atomic_file.cc train/checkpoint.cc train/command_line.cc
-                         train/connection_flags.cc train/csv_writer.cc train/kwargs_flag.cc
-                         train/loop.cc train/progress_line.cc train/run_settings.cc
-                         train/run_training.cc train/training_run.cc train/vector_loop.cc)
-target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
-                                   absl::str_format)
-gymrpc_set_warnings(gymrpc_train)
-
-add_executable(gymrpc-train train/train_main.cc)
-target_link_libraries(gymrpc-train PRIVATE gymrpc_train)
-gymrpc_set_warnings(gymrpc-train)
-
-# Hyperparameter sweeps and gymrpc-sweep, which draws its heatmaps with scripts/plot_sweep.py
-# (matplotlib: Debian's interpreter when the build found it).
-add_library(gymrpc_sweep sweep/baseline.cc sweep/combinations.cc sweep/csv_fields.cc
-                         sweep/evaluation_file.cc sweep/grid.cc sweep/hyperparameter_check.cc
-                         sweep/parallel_runs.cc sweep/run_plan.cc sweep/runs_file.cc
-                         sweep/summary.cc sweep/sweep_directory.cc sweep/sweep_flags.cc
-                         sweep/sweep_progress.cc sweep/sweep_run.cc)
-target_link_libraries(gymrpc_sweep PUBLIC gymrpc_train)
-gymrpc_set_warnings(gymrpc_sweep)
-
-add_executable(gymrpc-sweep sweep/sweep_main.cc)
-target_link_libraries(gymrpc-sweep PRIVATE gymrpc_sweep)
-if(GYMRPC_SYSTEM_PYTHON)
-  set(gymrpc_plot_python ${GYMRPC_SYSTEM_PYTHON})
-else()
-  set(gymrpc_plot_python python3)
-endif()
-target_compile_definitions(
-  gymrpc-sweep PRIVATE GYMRPC_PLOT_PYTHON="${gymrpc_plot_python}"
-                       GYMRPC_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
-gymrpc_set_warnings(gymrpc-sweep)
+# The health probe for containers and service managers: a client of the server's gRPC health
+# service.
+add_executable(gymrpc-health-check health_check_main.cc)
+target_link_libraries(gymrpc-health-check PRIVATE gymrpc_client grpc_service_protos gflags)
+gymrpc_set_warnings(gymrpc-health-check)

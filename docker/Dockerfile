@@ -19,8 +19,8 @@ COPY scripts/setup /usr/local/share/gymrpc/setup
 RUN /usr/local/share/gymrpc/setup --runtime \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin gymrpc
-COPY --from=build /src/build/server/gymrpc-server /src/build/server/gymrpc-health-check \
-     /src/build/client_cpp/gymrpc-train /usr/local/bin/
+COPY --from=build /src/build/server/gymrpc-server /src/build/client_cpp/gymrpc-health-check \
+     /src/build/rl/gymrpc-train /usr/local/bin/
 USER gymrpc
 EXPOSE 50051
 HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \

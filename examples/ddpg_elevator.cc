@@ -7,11 +7,11 @@
 #include <iostream>
 #include <memory>
 
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
-#include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");
 DEFINE_int64(steps, 21000, "training steps (700 per 70 s episode)");
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   // The observation mixes metres of shaft (0 to 12), constant torque limits (+-50) and a gear
   // ratio (20) with velocities near 1; observation_scaling=bounds maps each bounded element
   // onto [-1, 1] (constants to 0) so that none of them dominates the networks' inputs.
-  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  // The values live in rl/agents/tuned_hyperparameters.h, with the results they reach.
   auto tuned = gymrpc::agents::TunedHyperparameters("ddpg", "Elevator-v0");
   if (!tuned.ok()) {
     std::cerr << tuned.status() << "\n";

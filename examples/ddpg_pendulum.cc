@@ -3,11 +3,11 @@
 //   build/examples/ddpg_pendulum [--target=127.0.0.1:50051] [--steps=20000] [--seed=0]
 #include <iostream>
 
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
-#include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");
 DEFINE_int64(steps, 20000, "training steps");
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   // step, so a discount of 0.98 (a horizon of about 50 steps, a quarter of an episode) is
   // enough; Gaussian noise of 0.1 (of half the torque range) explores around the actor once
   // 1,000 random steps have filled the replay buffer.
-  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  // The values live in rl/agents/tuned_hyperparameters.h, with the results they reach.
   auto tuned = gymrpc::agents::TunedHyperparameters("ddpg", "Pendulum-v1");
   if (!tuned.ok()) {
     std::cerr << tuned.status() << "\n";

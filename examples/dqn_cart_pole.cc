@@ -3,11 +3,11 @@
 //   build/examples/dqn_cart_pole [--target=127.0.0.1:50051] [--steps=50000] [--seed=0]
 #include <iostream>
 
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
-#include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");
 DEFINE_int64(steps, 50000, "training steps");
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   // rest): random actions for the first 1,000 steps fill the replay buffer, then bursts of 128
   // updates every 256 steps, a target network copied every 10 steps, and epsilon down to 0.04
   // over 8,000 steps.
-  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  // The values live in rl/agents/tuned_hyperparameters.h, with the results they reach.
   auto tuned = gymrpc::agents::TunedHyperparameters("dqn", "CartPole-v1");
   if (!tuned.ok()) {
     std::cerr << tuned.status() << "\n";

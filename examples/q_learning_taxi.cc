@@ -3,11 +3,11 @@
 //   build/examples/q_learning_taxi [--target=127.0.0.1:50051] [--episodes=2000] [--seed=0]
 #include <iostream>
 
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
-#include "client_cpp/train/loop.h"
 #include "gflags/gflags.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");
 DEFINE_int64(episodes, 2000, "training episodes");
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
 
   // The article's settings: learning rate 0.5, discount 0.95, epsilon decayed linearly from 1
   // (kept above 0.1, so that every action keeps being tried now and then).
-  // The values live in client_cpp/agents/tuned_hyperparameters.h, with the results they reach.
+  // The values live in rl/agents/tuned_hyperparameters.h, with the results they reach.
   auto tuned = gymrpc::agents::TunedHyperparameters("q_learning", "Taxi-v3");
   if (!tuned.ok()) {
     std::cerr << tuned.status() << "\n";

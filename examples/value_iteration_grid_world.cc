@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "absl/strings/str_split.h"
-#include "client_cpp/agents/planning.h"
 #include "client_cpp/remote_env.h"
 #include "gflags/gflags.h"
+#include "rl/agents/planning.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");
 DEFINE_string(preset, "3x4", "the GridWorld-v0 preset: 3x4, 3x4-pit10, 4x4 or robot");

@@ -16,7 +16,3 @@ add_executable(gymrpc-server main.cc)
 target_link_libraries(gymrpc-server PRIVATE gymrpc_server_lib gflags gRPC::grpc++_reflection)
 gymrpc_set_warnings(gymrpc-server)
 
-# The health probe for containers and service managers.
-add_executable(gymrpc-health-check health_check_main.cc)
-target_link_libraries(gymrpc-health-check PRIVATE gymrpc_client grpc_service_protos gflags)
-gymrpc_set_warnings(gymrpc-health-check)

@@ -10,19 +10,19 @@
 #include <memory>
 #include <numeric>
 
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/planning.h"
-#include "client_cpp/agents/tuned_hyperparameters.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/remote_vector_env.h"
-#include "client_cpp/train/loop.h"
-#include "client_cpp/train/vector_loop.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/planning.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/loop.h"
+#include "rl/train/vector_loop.h"
 #include "tests/integration/shared_server_test.h"
 
 namespace gymrpc::agents {
 namespace {
 
-// The settings of client_cpp/agents/tuned_hyperparameters.h, which the README quotes.
+// The settings of rl/agents/tuned_hyperparameters.h, which the README quotes.
 Hyperparameters Tuned(const std::string& agent, const std::string& env_id) {
   absl::StatusOr<std::map<std::string, std::string>> tuned = TunedHyperparameters(agent, env_id);
   EXPECT_TRUE(tuned.ok()) << tuned.status();

@@ -27,7 +27,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "client_cpp/sweep/csv_fields.h"
+#include "rl/sweep/csv_fields.h"
 #include "tests/integration/child_process.h"
 #include "tests/integration/start_server.h"
 #include "tests/log_files.h"

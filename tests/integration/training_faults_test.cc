@@ -20,7 +20,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "client_cpp/train/checkpoint.h"
+#include "rl/train/checkpoint.h"
 #include "tests/integration/child_process.h"
 #include "tests/integration/server_process.h"
 #include "tests/log_files.h"

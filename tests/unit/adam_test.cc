@@ -1,5 +1,5 @@
 // BasicAdam against steps computed by hand from PyTorch's update rule, and ClipGradNorm.
-#include "client_cpp/nn/adam.h"
+#include "rl/nn/adam.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "client_cpp/nn/mlp.h"
 #include "gmock/gmock.h"
+#include "rl/nn/mlp.h"
 
 namespace gymrpc::nn {
 namespace {

@@ -1,7 +1,7 @@
 // Checkpoint files and the logs a resumed run goes on with: what is written is read back
 // exactly, a checkpoint always names a whole agent file, damaged ones are refused, and
 // CsvWriter::Continue keeps the rows up to a checkpoint and appends after them.
-#include "client_cpp/train/checkpoint.h"
+#include "rl/train/checkpoint.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "client_cpp/train/csv_writer.h"
+#include "rl/train/csv_writer.h"
 #include "tests/log_files.h"
 #include "tests/scratch_dir.h"
 

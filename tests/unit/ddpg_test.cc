@@ -1,7 +1,7 @@
 // DDPG and its action noise: the actor gradient by finite differences of -Q(s, mu(s)), action
 // scaling to the bounds, Ornstein-Uhlenbeck statistics and scale decay, soft target updates,
 // save and load, and a learning check on Pendulum-v1 in-process.
-#include "client_cpp/agents/ddpg.h"
+#include "rl/agents/ddpg.h"
 
 #include <gtest/gtest.h>
 
@@ -17,16 +17,16 @@
 #include <vector>
 
 #include "absl/strings/match.h"
-#include "client_cpp/agents/action_noise.h"
-#include "client_cpp/agents/dqn.h"
-#include "client_cpp/agents/hyperparameters.h"
 #include "client_cpp/env.h"
-#include "client_cpp/nn/mlp.h"
 #include "common/gym_types.h"
 #include "common/space.h"
 #include "common/tensor.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
+#include "rl/agents/action_noise.h"
+#include "rl/agents/dqn.h"
+#include "rl/agents/hyperparameters.h"
+#include "rl/nn/mlp.h"
 #include "tests/scratch_dir.h"
 #include "tests/unit/test_envs.h"
 

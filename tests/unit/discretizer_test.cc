@@ -1,4 +1,4 @@
-#include "client_cpp/agents/discretizer.h"
+#include "rl/agents/discretizer.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
-#include "client_cpp/agents/hyperparameters.h"
 #include "common/space.h"
 #include "common/tensor.h"
+#include "rl/agents/hyperparameters.h"
 
 namespace gymrpc::agents {
 namespace {

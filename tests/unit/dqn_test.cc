@@ -1,7 +1,7 @@
 // DQN: TD targets by hand (terminated vs truncated, vanilla vs double), target-network update
 // timing (hard and soft), the epsilon schedule, the dueling combination and its gradient by
 // finite differences, save and load, and learning a chain and CartPole-v1 in-process.
-#include "client_cpp/agents/dqn.h"
+#include "rl/agents/dqn.h"
 
 #include <gtest/gtest.h>
 
@@ -18,15 +18,15 @@
 #include <vector>
 
 #include "absl/strings/match.h"
-#include "client_cpp/agents/hyperparameters.h"
 #include "client_cpp/env.h"
-#include "client_cpp/nn/loss.h"
-#include "client_cpp/nn/mlp.h"
 #include "common/gym_types.h"
 #include "common/space.h"
 #include "common/tensor.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
+#include "rl/agents/hyperparameters.h"
+#include "rl/nn/loss.h"
+#include "rl/nn/mlp.h"
 #include "tests/scratch_dir.h"
 #include "tests/unit/test_envs.h"
 

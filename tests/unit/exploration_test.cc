@@ -1,4 +1,4 @@
-#include "client_cpp/agents/exploration.h"
+#include "rl/agents/exploration.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
-#include "client_cpp/agents/hyperparameters.h"
 #include "common/rng.h"
+#include "rl/agents/hyperparameters.h"
 
 namespace gymrpc::agents {
 namespace {

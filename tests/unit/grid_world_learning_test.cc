@@ -21,7 +21,7 @@
 //    ties after 2,000,000 episodes; softmax tries both about evenly and the mines almost never.
 //    That sample count is what the robot's budget pays for.
 //  - The agent and its environments get the same seed, as gymrpc-train gives them: the agent's
-//    generators draw from streams of their own (client_cpp/agents/rng_streams.h). When its
+//    generators draw from streams of their own (rl/agents/rng_streams.h). When its
 //    exploration drew from Rng(seed) itself, the environment's slip draw each step was the
 //    agent's softmax draw of that step, and the agent learned a world whose slips followed its
 //    choices.
@@ -45,9 +45,9 @@
 #include <string>
 #include <vector>
 
-#include "client_cpp/agents/make_agent.h"
-#include "client_cpp/agents/planning.h"
-#include "client_cpp/train/loop.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/planning.h"
+#include "rl/train/loop.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {

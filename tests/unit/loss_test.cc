@@ -1,6 +1,6 @@
 // MseLoss and HuberLoss on hand-computed cases, and their argument checks. (Their gradients
 // through a network are checked against finite differences in nn_test.cc.)
-#include "client_cpp/nn/loss.h"
+#include "rl/nn/loss.h"
 
 #include <gtest/gtest.h>
 

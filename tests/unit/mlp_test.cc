@@ -1,7 +1,7 @@
 // BasicMlp: construction, seeded initialisation, parameter layout, forward on hand-computed
 // cases, the workspace, gradient accumulation, target updates, and save / load. The backward
 // pass itself is checked against finite differences in nn_test.cc.
-#include "client_cpp/nn/mlp.h"
+#include "rl/nn/mlp.h"
 
 #include <gtest/gtest.h>
 
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "client_cpp/nn/activation.h"
 #include "common/rng.h"
 #include "gmock/gmock.h"
+#include "rl/nn/activation.h"
 #include "tests/scratch_dir.h"
 
 namespace gymrpc::nn {

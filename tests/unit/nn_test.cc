@@ -16,11 +16,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "client_cpp/nn/activation.h"
-#include "client_cpp/nn/adam.h"
-#include "client_cpp/nn/loss.h"
-#include "client_cpp/nn/mlp.h"
 #include "common/rng.h"
+#include "rl/nn/activation.h"
+#include "rl/nn/adam.h"
+#include "rl/nn/loss.h"
+#include "rl/nn/mlp.h"
 
 namespace gymrpc::nn {
 namespace {

@@ -1,5 +1,5 @@
 // The neural agents' observation encoding: one-hot Discrete, raw or bound-rescaled Box.
-#include "client_cpp/agents/observation_encoder.h"
+#include "rl/agents/observation_encoder.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "client_cpp/agents/planning.h"
+#include "rl/agents/planning.h"
 
 #include <gtest/gtest.h>
 

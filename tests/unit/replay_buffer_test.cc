@@ -1,6 +1,6 @@
 // ReplayBuffer: batch layout (one sample per column, every field from the same transition), the
 // ring overwriting its oldest entries, and uniform sampling frequencies.
-#include "client_cpp/agents/replay_buffer.h"
+#include "rl/agents/replay_buffer.h"
 
 #include <gtest/gtest.h>
 

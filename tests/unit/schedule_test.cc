@@ -1,4 +1,4 @@
-#include "client_cpp/agents/schedule.h"
+#include "rl/agents/schedule.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
-#include "client_cpp/agents/hyperparameters.h"
+#include "rl/agents/hyperparameters.h"
 
 namespace gymrpc::agents {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "client_cpp/sweep/grid.h"
-#include "client_cpp/sweep/run_plan.h"
+#include "rl/sweep/grid.h"
+#include "rl/sweep/run_plan.h"
 
 namespace gymrpc::sweep {
 namespace {

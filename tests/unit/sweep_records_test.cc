@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "client_cpp/sweep/combinations.h"
-#include "client_cpp/sweep/csv_fields.h"
-#include "client_cpp/sweep/runs_file.h"
+#include "rl/sweep/combinations.h"
+#include "rl/sweep/csv_fields.h"
+#include "rl/sweep/runs_file.h"
 #include "tests/log_files.h"
 #include "tests/scratch_dir.h"
 

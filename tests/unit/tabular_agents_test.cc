@@ -17,14 +17,14 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
-#include "client_cpp/agents/hyperparameters.h"
-#include "client_cpp/agents/planning.h"
-#include "client_cpp/agents/q_learning.h"
-#include "client_cpp/agents/sarsa.h"
 #include "client_cpp/env.h"
 #include "common/gym_types.h"
 #include "common/space.h"
 #include "common/tensor.h"
+#include "rl/agents/hyperparameters.h"
+#include "rl/agents/planning.h"
+#include "rl/agents/q_learning.h"
+#include "rl/agents/sarsa.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {

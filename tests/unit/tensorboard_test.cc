@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "client_cpp/tensorboard/crc32c.h"
-#include "client_cpp/tensorboard/event.pb.h"
-#include "client_cpp/tensorboard/event_reader.h"
-#include "client_cpp/tensorboard/event_writer.h"
+#include "rl/tensorboard/crc32c.h"
+#include "rl/tensorboard/event.pb.h"
+#include "rl/tensorboard/event_reader.h"
+#include "rl/tensorboard/event_writer.h"
 #include "tests/scratch_dir.h"
 
 namespace gymrpc::tensorboard {

@@ -10,13 +10,13 @@
 #include <memory>
 #include <string>
 
-#include "client_cpp/agents/agent.h"
 #include "client_cpp/env.h"
 #include "client_cpp/vector_env.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
 #include "envs/vector_env.h"
+#include "rl/agents/agent.h"
 
 namespace gymrpc::testing {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "client_cpp/agents/agent.h"
 #include "client_cpp/env.h"
+#include "rl/agents/agent.h"
 
 namespace gymrpc::testing {
 

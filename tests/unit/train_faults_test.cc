@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "absl/strings/str_split.h"
-#include "client_cpp/train/checkpoint.h"
-#include "client_cpp/train/loop.h"
-#include "client_cpp/train/vector_loop.h"
+#include "rl/train/checkpoint.h"
+#include "rl/train/loop.h"
+#include "rl/train/vector_loop.h"
 #include "tests/log_files.h"
 #include "tests/scratch_dir.h"
 #include "tests/unit/test_envs.h"

@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
-#include "client_cpp/tensorboard/event_reader.h"
-#include "client_cpp/train/kwargs_flag.h"
-#include "client_cpp/train/loop.h"
+#include "rl/tensorboard/event_reader.h"
+#include "rl/train/kwargs_flag.h"
+#include "rl/train/loop.h"
 #include "tests/log_files.h"
 #include "tests/scratch_dir.h"
 #include "tests/unit/train_doubles.h"

@@ -1,14 +1,14 @@
 // The tuned settings: every pair names a real agent and environment and is accepted whole by
 // that agent; an unknown pair says which pairs exist.
-#include "client_cpp/agents/tuned_hyperparameters.h"
+#include "rl/agents/tuned_hyperparameters.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "client_cpp/agents/make_agent.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
+#include "rl/agents/make_agent.h"
 
 namespace gymrpc::agents {
 namespace {

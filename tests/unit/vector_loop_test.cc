@@ -1,11 +1,11 @@
 // The vector training loop against in-process vector environments: each copy's steps reach
 // the agent as the single-environment loop would show them (final observations at the ends of
 // episodes included), budgets are exact, and what it cannot train is refused.
-#include "client_cpp/train/vector_loop.h"
+#include "rl/train/vector_loop.h"
 
 #include <gtest/gtest.h>
 
-#include "client_cpp/agents/make_agent.h"
+#include "rl/agents/make_agent.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::train {

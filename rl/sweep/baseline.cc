@@ -1,0 +1,44 @@
+#include "rl/sweep/baseline.h"
+
+#include "absl/strings/str_cat.h"
+#include "client_cpp/remote_env.h"
+#include "common/status_macros.h"
+#include "rl/sweep/evaluation_file.h"
+#include "rl/train/run_training.h"
+
+namespace gymrpc::sweep {
+
+namespace {
+
+absl::StatusOr<Baseline> Evaluate(const std::string& name,
+                                  const std::shared_ptr<grpc::Channel>& channel,
+                                  const train::RunSettings& settings) {
+  Struct kwargs = settings.env_kwargs;
+  if (name == "pid") kwargs["mode"] = "pid";
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<client::RemoteEnv> env,
+      client::RemoteEnv::Make(channel, settings.env_id, kwargs, settings.make_options));
+  ASSIGN_OR_RETURN(std::unique_ptr<agents::Agent> agent,
+                   train::MakeRunAgent(settings, env->observation_space(), env->action_space()));
+  if (name != "pid") RETURN_IF_ERROR(agent->Load(name));
+  Baseline baseline{.name = name, .evaluation = {}, .max_return = 0.0};
+  ASSIGN_OR_RETURN(baseline.evaluation, train::Evaluate(*env, *agent, settings.loop.eval_episodes,
+                                                        settings.loop.final_eval_seed));
+  baseline.max_return = MaxReturn(baseline.evaluation);
+  return baseline;
+}
+
+}  // namespace
+
+absl::StatusOr<Baseline> EvaluateBaseline(const std::string& name,
+                                          const std::shared_ptr<grpc::Channel>& channel,
+                                          const train::RunSettings& settings) {
+  absl::StatusOr<Baseline> baseline = Evaluate(name, channel, settings);
+  if (!baseline.ok()) {
+    return absl::Status(baseline.status().code(),
+                        absl::StrCat("--baseline=", name, ": ", baseline.status().message()));
+  }
+  return baseline;
+}
+
+}  // namespace gymrpc::sweep

@@ -1,0 +1,80 @@
+#include "rl/train/run_settings.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "common/status_macros.h"
+#include "rl/agents/make_agent.h"
+#include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/kwargs_flag.h"
+
+namespace gymrpc::train {
+
+std::set<std::string> RunFlagNames() {
+  return {"env",
+          "env_kwargs",
+          "max_episode_steps",
+          "reconnect_seconds",
+          "agent",
+          "tuned",
+          "seed",
+          "steps",
+          "episodes",
+          "eval_every",
+          "eval_episodes",
+          "stop_at_eval_return",
+          "checkpoint_every"};
+}
+
+absl::StatusOr<RunSettings> RunSettingsFromFlags(const CommandLine& flags) {
+  RunSettings settings;
+  settings.env_id = flags.Get("env");
+  settings.agent = flags.Get("agent");
+  if (settings.env_id.empty() || settings.agent.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("--env and --agent are required (agents: ",
+                                                   absl::StrJoin(agents::AgentNames(), ", "), ")"));
+  }
+  ASSIGN_OR_RETURN(settings.env_kwargs, ParseKwargsFlag(flags.Get("env_kwargs")));
+  ASSIGN_OR_RETURN(const int64_t max_episode_steps, flags.GetInt("max_episode_steps", 0));
+  if (max_episode_steps > 0) {
+    settings.make_options.max_episode_steps = static_cast<int>(max_episode_steps);
+  }
+  ASSIGN_OR_RETURN(const int64_t reconnect_seconds, flags.GetInt("reconnect_seconds", 60));
+  settings.make_options.reconnect.deadline = std::chrono::seconds(reconnect_seconds);
+
+  settings.hyperparameters = flags.hyperparameters();
+  ASSIGN_OR_RETURN(const bool tuned, flags.GetSwitch("tuned"));
+  if (tuned) {
+    ASSIGN_OR_RETURN(auto values, agents::TunedHyperparameters(settings.agent, settings.env_id));
+    settings.hyperparameters.insert(values.begin(), values.end());  // Keeps the given ones.
+  }
+
+  LoopOptions& loop = settings.loop;
+  ASSIGN_OR_RETURN(const int64_t seed, flags.GetInt("seed", 0));
+  loop.seed = static_cast<uint64_t>(seed);
+  ASSIGN_OR_RETURN(loop.max_steps, flags.GetInt("steps", 0));
+  ASSIGN_OR_RETURN(loop.max_episodes, flags.GetInt("episodes", 0));
+  ASSIGN_OR_RETURN(const int64_t eval_every, flags.GetInt("eval_every", 0));
+  (loop.max_steps > 0 ? loop.eval_every_steps : loop.eval_every_episodes) = eval_every;
+  ASSIGN_OR_RETURN(const int64_t eval_episodes, flags.GetInt("eval_episodes", 10));
+  loop.eval_episodes = static_cast<int>(eval_episodes);
+  ASSIGN_OR_RETURN(loop.checkpoint_every_steps, flags.GetInt("checkpoint_every", 10'000));
+  if (reconnect_seconds == 0) loop.max_reconnects_in_a_row = 0;
+  if (const std::string stop = flags.Get("stop_at_eval_return"); !stop.empty()) {
+    double threshold = 0.0;
+    if (!absl::SimpleAtod(stop, &threshold) || !std::isfinite(threshold)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--stop_at_eval_return=", stop, ": expected a number"));
+    }
+    if (eval_every == 0) {
+      return absl::InvalidArgumentError("--stop_at_eval_return needs --eval_every");
+    }
+    loop.stop_at_eval_return = threshold;
+  }
+  return settings;
+}
+
+}  // namespace gymrpc::train

@@ -1,0 +1,45 @@
+// RunSettings: what one training run is, read from the flags that gymrpc-train and
+// gymrpc-sweep share: the environment (--env, --env_kwargs, --max_episode_steps,
+// --reconnect_seconds), the agent and its hyperparameters (--agent, --tuned and every
+// non-tool flag), and the loop's budget, evaluations, seed and checkpoints (--steps,
+// --episodes, --eval_every, --eval_episodes, --stop_at_eval_return, --seed,
+// --checkpoint_every).
+#ifndef GYMRPC_RL_TRAIN_RUN_SETTINGS_H_
+#define GYMRPC_RL_TRAIN_RUN_SETTINGS_H_
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "client_cpp/remote_env.h"
+#include "common/value.h"
+#include "rl/train/command_line.h"
+#include "rl/train/loop.h"
+
+namespace gymrpc::train {
+
+struct RunSettings {
+  std::string env_id;
+  Struct env_kwargs;
+  // The time limit override and how long a lost environment is waited for.
+  client::MakeOptions make_options;
+  std::string agent;
+  // The given hyperparameter flags, over --tuned's values when it is set.
+  std::map<std::string, std::string> hyperparameters;
+  // Budget, evaluations, seed, checkpoints and reconnects; the tool sets the rest (out_dir,
+  // resume, progress, ...).
+  LoopOptions loop;
+};
+
+// The names of the flags above, for FlagNames::tool (--tuned is a switch).
+std::set<std::string> RunFlagNames();
+
+// InvalidArgument, naming the flag, without --env or --agent, for a malformed value, or for
+// --stop_at_eval_return without --eval_every; NotFound for --tuned on a pair without tuned
+// settings. No budget is required here (gymrpc-train --load needs none).
+absl::StatusOr<RunSettings> RunSettingsFromFlags(const CommandLine& flags);
+
+}  // namespace gymrpc::train
+
+#endif  // GYMRPC_RL_TRAIN_RUN_SETTINGS_H_
