@@ -112,10 +112,10 @@ int main(int argc, char** argv) {
     std::cerr << "cannot register the physics environments: " << status << "\n";
     return 1;
   }
-  for (const gymrpc::envs::EnvSpec* spec : registry.List()) {
+  for (const gymrpc::EnvSpec* spec : registry.List()) {
     benchmark::RegisterBenchmark(("BM_Step/" + spec->id).c_str(), BM_Step, &registry, spec->id);
   }
-  for (const gymrpc::envs::EnvSpec* spec : registry.List()) {
+  for (const gymrpc::EnvSpec* spec : registry.List()) {
     benchmark::RegisterBenchmark(("BM_Reset/" + spec->id).c_str(), BM_Reset, &registry, spec->id);
   }
   benchmark::RunSpecifiedBenchmarks();

@@ -76,24 +76,6 @@ absl::Status CheckValue(absl::string_view env_id, const KwargSpec& spec, const V
 
 }  // namespace
 
-const char* KwargTypeName(KwargType type) {
-  switch (type) {
-    case KwargType::kBool:
-      return "bool";
-    case KwargType::kInt:
-      return "int";
-    case KwargType::kDouble:
-      return "double";
-    case KwargType::kString:
-      return "string";
-    case KwargType::kDoubleList:
-      return "list of double";
-    case KwargType::kStringList:
-      return "list of string";
-  }
-  return "unknown";
-}
-
 absl::StatusOr<Kwargs> Kwargs::Parse(absl::string_view env_id, const std::vector<KwargSpec>& specs,
                                      const Struct& given) {
   Kwargs kwargs;

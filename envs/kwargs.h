@@ -11,28 +11,10 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "common/env_spec.h"
 #include "common/value.h"
 
 namespace gymrpc::envs {
-
-enum class KwargType { kBool, kInt, kDouble, kString, kDoubleList, kStringList };
-
-// "bool", "int", "double", "string", "list of double", "list of string".
-const char* KwargTypeName(KwargType type);
-
-struct KwargSpec {
-  std::string name;
-  KwargType type = KwargType::kDouble;
-  // The value when the key is not given (or given as null). A null default means the
-  // environment decides (its description says how); check WasGiven before reading it.
-  Value default_value;
-  std::string description;
-  // Strings: the allowed values (empty: any string).
-  std::vector<std::string> choices = {};
-  // Numbers and lists of numbers: inclusive bounds on every value.
-  std::optional<double> min = std::nullopt;
-  std::optional<double> max = std::nullopt;
-};
 
 // Validated keyword arguments: every declared key present (given or defaulted), every value of
 // its declared type and inside its bounds.

@@ -13,20 +13,11 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "common/env_spec.h"
 #include "envs/env.h"
 #include "envs/kwargs.h"
 
 namespace gymrpc::envs {
-
-// What the registry knows of an id before any environment is made.
-struct EnvSpec {
-  std::string id;  // "Taxi-v3": a name, "-v", a version number.
-  std::string description;
-  std::optional<int> max_episode_steps;  // The TimeLimit; nullopt means none.
-  std::optional<double> reward_threshold;
-  std::vector<std::string> render_modes;  // "ansi", "rgb_array".
-  std::vector<KwargSpec> kwargs;
-};
 
 // Builds the raw environment from validated kwargs; `render_mode` is "" or one of the spec's
 // render modes. Returns InvalidArgument for kwargs that are well-typed but inconsistent.

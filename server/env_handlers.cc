@@ -12,19 +12,19 @@
 namespace gymrpc::server {
 namespace {
 
-v1::KwargType KwargTypeToProto(envs::KwargType type) {
+v1::KwargType KwargTypeToProto(KwargType type) {
   switch (type) {
-    case envs::KwargType::kBool:
+    case KwargType::kBool:
       return v1::KWARG_TYPE_BOOL;
-    case envs::KwargType::kInt:
+    case KwargType::kInt:
       return v1::KWARG_TYPE_INT;
-    case envs::KwargType::kDouble:
+    case KwargType::kDouble:
       return v1::KWARG_TYPE_DOUBLE;
-    case envs::KwargType::kString:
+    case KwargType::kString:
       return v1::KWARG_TYPE_STRING;
-    case envs::KwargType::kDoubleList:
+    case KwargType::kDoubleList:
       return v1::KWARG_TYPE_DOUBLE_LIST;
-    case envs::KwargType::kStringList:
+    case KwargType::kStringList:
       return v1::KWARG_TYPE_STRING_LIST;
   }
   return v1::KWARG_TYPE_UNSPECIFIED;
@@ -32,9 +32,9 @@ v1::KwargType KwargTypeToProto(envs::KwargType type) {
 
 // The spec of an environment as made: the registry's entry with the environment's own spaces
 // (those of one copy, for a vector environment).
-void SpecToProto(const envs::EnvSpec& spec, const Space& observation_space,
-                 const Space& action_space, bool has_transition_model,
-                 std::optional<int> max_episode_steps, v1::EnvSpec* proto) {
+void SpecToProto(const EnvSpec& spec, const Space& observation_space, const Space& action_space,
+                 bool has_transition_model, std::optional<int> max_episode_steps,
+                 v1::EnvSpec* proto) {
   proto->set_id(spec.id);
   proto->set_description(spec.description);
   wire::SpaceToProto(observation_space, proto->mutable_observation_space());
@@ -42,7 +42,7 @@ void SpecToProto(const envs::EnvSpec& spec, const Space& observation_space,
   if (max_episode_steps) proto->set_max_episode_steps(*max_episode_steps);
   if (spec.reward_threshold) proto->set_reward_threshold(*spec.reward_threshold);
   for (const std::string& mode : spec.render_modes) proto->add_render_modes(mode);
-  for (const envs::KwargSpec& kwarg : spec.kwargs) {
+  for (const KwargSpec& kwarg : spec.kwargs) {
     v1::KwargSpec* out = proto->add_kwargs();
     out->set_name(kwarg.name);
     out->set_type(KwargTypeToProto(kwarg.type));
@@ -55,8 +55,8 @@ void SpecToProto(const envs::EnvSpec& spec, const Space& observation_space,
   proto->set_has_transition_model(has_transition_model);
 }
 
-void SpecToProto(const envs::EnvSpec& spec, const envs::Env& env,
-                 std::optional<int> max_episode_steps, v1::EnvSpec* proto) {
+void SpecToProto(const EnvSpec& spec, const envs::Env& env, std::optional<int> max_episode_steps,
+                 v1::EnvSpec* proto) {
   SpecToProto(spec, env.observation_space(), env.action_space(), env.transition_model() != nullptr,
               max_episode_steps, proto);
 }
@@ -111,7 +111,7 @@ absl::StatusOr<AutoresetMode> AutoresetModeFromProto(v1::AutoresetMode mode) {
 EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool,
                          int max_vector_copies)
     : registry_(registry), sessions_(sessions), pool_(pool), max_vector_copies_(max_vector_copies) {
-  for (const envs::EnvSpec* spec : registry_.List()) {
+  for (const EnvSpec* spec : registry_.List()) {
     // The spaces of an id depend on its kwargs; the listing shows those of the defaults.
     absl::StatusOr<std::unique_ptr<envs::Env>> env = registry_.Make(spec->id);
     if (!env.ok()) {
@@ -135,7 +135,7 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
         "env_id is empty: name an environment, e.g. \"Taxi-v3\" "
         "(ListEnvs lists them all)");
   }
-  ASSIGN_OR_RETURN(const envs::EnvSpec* spec, registry_.Find(request.env_id()));
+  ASSIGN_OR_RETURN(const EnvSpec* spec, registry_.Find(request.env_id()));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
   if (request.has_num_envs()) {
@@ -165,8 +165,7 @@ absl::Status EnvHandlers::Reset(const std::string& caller, const v1::ResetReques
 }
 
 absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRequest& request,
-                                     const envs::EnvSpec& spec,
-                                     std::optional<int> max_episode_steps,
+                                     const EnvSpec& spec, std::optional<int> max_episode_steps,
                                      v1::MakeResponse* response) {
   const int num_envs = request.num_envs();
   if (num_envs < 1) {

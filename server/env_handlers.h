@@ -66,7 +66,7 @@ class EnvHandlers {
                                 const v1::VectorStepRequest& request,
                                 v1::VectorStepResponse* response);
   absl::Status MakeVector(const std::string& caller, const v1::MakeRequest& request,
-                          const envs::EnvSpec& spec, std::optional<int> max_episode_steps,
+                          const EnvSpec& spec, std::optional<int> max_episode_steps,
                           v1::MakeResponse* response);
 
   const envs::Registry& registry_;

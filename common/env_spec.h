@@ -1,0 +1,48 @@
+// What an environment id offers before anything is made: its spec (description, time limit,
+// render modes) and the keyword arguments and reset options it accepts. The registry publishes
+// it, the wire carries it to clients, and kwargs and options are validated against it.
+#ifndef GYMRPC_COMMON_ENV_SPEC_H_
+#define GYMRPC_COMMON_ENV_SPEC_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/value.h"
+
+namespace gymrpc {
+
+enum class KwargType { kBool, kInt, kDouble, kString, kDoubleList, kStringList };
+
+// "bool", "int", "double", "string", "list of double", "list of string".
+const char* KwargTypeName(KwargType type);
+
+// One keyword argument of Make, or one reset option.
+struct KwargSpec {
+  std::string name;
+  KwargType type = KwargType::kDouble;
+  // The value when the key is not given (or given as null). A null default means the
+  // environment decides (its description says how); check WasGiven before reading it.
+  Value default_value;
+  std::string description;
+  // Strings: the allowed values (empty: any string).
+  std::vector<std::string> choices = {};
+  // Numbers and lists of numbers: inclusive bounds on every value.
+  std::optional<double> min = std::nullopt;
+  std::optional<double> max = std::nullopt;
+};
+
+struct EnvSpec {
+  std::string id;  // "Taxi-v3": a name, "-v", a version number.
+  std::string description;
+  std::optional<int> max_episode_steps;  // The TimeLimit; nullopt means none.
+  std::optional<double> reward_threshold;
+  std::vector<std::string> render_modes;  // "ansi", "rgb_array".
+  std::vector<KwargSpec> kwargs;
+  // The options reset() accepts, validated as kwargs are.
+  std::vector<KwargSpec> reset_options;
+};
+
+}  // namespace gymrpc
+
+#endif  // GYMRPC_COMMON_ENV_SPEC_H_
