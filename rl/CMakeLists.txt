@@ -32,7 +32,8 @@ gymrpc_set_warnings(gymrpc_agents)
 
 # The training loop and gymrpc-train.
 add_library(gymrpc_train train/atomic_file.cc train/checkpoint.cc train/command_line.cc
-                         train/connection_flags.cc train/csv_writer.cc train/kwargs_flag.cc
+                         train/connection_flags.cc train/csv_writer.cc
+                         train/frame_stack_observation.cc train/kwargs_flag.cc
                          train/loop.cc train/progress_line.cc train/run_settings.cc
                          train/run_training.cc train/training_run.cc train/vector_loop.cc)
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
