@@ -106,9 +106,9 @@
 // - action_limit (double, 50, in [0.5, 50]): L above, N m
 // - ElevatorDiscrete-v0 only: torque_step (double, 10, in [0.5, 50]); L / torque_step must be a
 //   whole number, else InvalidArgument naming torque_step
-// With the defaults the PID mode returns -15.93 on average over seeds 0-9 (from -20.3 to -13.0;
+// With the defaults the PID mode returns -15.78 on average over seeds 0-9 (from -20.1 to -12.8;
 // it stays within 0.021 m of each floor through every dwell, load changes included, and its
-// acceleration stays under 0.93 m/s^2): the
+// acceleration stays under 0.91 m/s^2): the
 // baseline agents are compared against.
 // Render mode "rgb_array": a 600x400 frame of the shaft (grey) with a line per floor and one
 // tick per floor above the lowest, the car (blue, its floor at its position), the counterweight
