@@ -10,8 +10,8 @@
 // from a built-in PID controller, or from both (`mode`), the thesis's three configurations:
 // "PID on, RL off", "PID off, RL on" and residual reinforcement learning.
 //
-// Physics is Bullet's (a btMultiBody: prismatic cart, revolute rod, tip fixed to the rod; see
-// pendulum_cart_model.h), stepped at 1 ms, 20 internal steps per 0.02 s control step; the
+// Physics is Bullet's (a btMultiBody: prismatic cart, revolute pole of rod and tip mass; see
+// pendulum_cart_model.h), stepped at 10 ms, 2 internal steps per 0.02 s control step; the
 // forces are held constant over a control step.
 //
 // Physical constants (defaults) and why: cart 1 kg, rod 0.2 kg, tip 2 kg, pole 1 m, rail 6 m,
@@ -50,7 +50,7 @@
 // Computed on the state after the step, with target and error at the new time.
 //   "band" (the thesis's): +1 when |theta| <= band_angle and |x - target| <= band_position,
 //     else 0. The baseline agents are compared against, mode "pid" with the other defaults,
-//     returns 1000.6 of 1500 on average over seeds 0-9 (tests/unit/pendulum_cart_test.cc): it
+//     returns 1002.5 of 1500 on average over seeds 0-9 (tests/unit/pendulum_cart_test.cc): it
 //     leaves the band after each push and lags the sine.
 //   "tracking": -(tracking_angle_weight theta^2 + tracking_position_weight (x - target)^2 +
 //     tracking_force_weight (F / max_force)^2), F the applied force; a terminating step also

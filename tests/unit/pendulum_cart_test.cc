@@ -159,8 +159,8 @@ Deviation CompareWithReference(double internal_time_step) {
 TEST(PendulumCartModelTest, BulletAgreesWithClosedFormEquations) {
   // Bullet integrates semi-implicitly (velocities, then positions with the new velocities), a
   // first-order method: its error over 1 s is about c * dt, with c set by the motion's
-  // accelerations (up to ~30 rad/s^2 here). At the env's 1 ms it stays below 0.02 rad and
-  // 0.01 m; a modelling error (a wrong inertia, sign or lever arm) would be of order 0.1-1.
+  // accelerations (up to ~30 rad/s^2 here). At 1 ms it stays below 0.02 rad and 0.01 m; a
+  // modelling error (a wrong inertia, sign or lever arm) would be of order 0.1-1.
   const Deviation fine = CompareWithReference(0.001);
   EXPECT_LT(fine.x, 0.01);
   EXPECT_LT(fine.x_dot, 0.02);
@@ -171,6 +171,47 @@ TEST(PendulumCartModelTest, BulletAgreesWithClosedFormEquations) {
   const Deviation finer = CompareWithReference(0.0005);
   EXPECT_NEAR(fine.theta / finer.theta, 2.0, 0.3);
   EXPECT_NEAR(fine.x / finer.x, 2.0, 0.3);
+  // The env's internal step, 10 ms, is still in that first-order range: ten times the step,
+  // ten times the error (0.09 rad by the end of this fall to 2.5 rad). Under control the error
+  // is far smaller (OneControlStepUnderThePidMatchesClosedFormEquations).
+  const double env_step = PendulumCartParams{}.internal_time_step;
+  ASSERT_EQ(env_step, 0.01);
+  const Deviation coarse = CompareWithReference(env_step);
+  EXPECT_NEAR(coarse.theta / fine.theta, 10.0, 1.0);
+  EXPECT_NEAR(coarse.x / fine.x, 10.0, 1.0);
+}
+
+// The env's own steps against the closed form: from the state Bullet reached, one control step
+// with the force and push the env applied, integrated exactly (RK4 at 10 us), through a PID
+// episode with pushes. Semi-implicit Euler's positions lead the exact ones by 0.5 h (v - v0)
+// over a step: at h = 10 ms and the PID's speed changes of up to ~0.5 (m/s, rad/s) per control
+// step, a few millimetres, against the reward band's 0.1 rad and 0.25 m.
+TEST(PendulumCartModelTest, OneControlStepUnderThePidMatchesClosedFormEquations) {
+  auto env = Make({{"mode", "pid"}});
+  const PendulumCartParams& p = env->config().physics;
+  ResetOk(*env, 0, {});
+  Deviation dev;
+  for (int t = 0; t < 1500; ++t) {
+    const PendulumCartState before = env->state();
+    const StepResult r = *env->Step(Force(0));
+    ASSERT_FALSE(r.terminated);
+    const RefState ref =
+        Integrate(p, {before.x, before.x_dot, before.theta, before.theta_dot},
+                  Number(r.info, "applied_force"), Number(r.info, "disturbance"), kDt, 1e-5);
+    const PendulumCartState s = env->state();
+    dev.x = std::max(dev.x, std::abs(s.x - ref.x));
+    dev.x_dot = std::max(dev.x_dot, std::abs(s.x_dot - ref.x_dot));
+    dev.theta = std::max(dev.theta, std::abs(s.theta - ref.theta));
+    dev.theta_dot = std::max(dev.theta_dot, std::abs(s.theta_dot - ref.theta_dot));
+  }
+  std::printf(
+      "[measured] one control step under the pid: max |dx| %.2e m, |dx'| %.2e m/s, |dtheta| "
+      "%.2e rad, |dtheta'| %.2e rad/s\n",
+      dev.x, dev.x_dot, dev.theta, dev.theta_dot);
+  EXPECT_LT(dev.x, 5e-3);
+  EXPECT_LT(dev.x_dot, 5e-3);
+  EXPECT_LT(dev.theta, 5e-3);
+  EXPECT_LT(dev.theta_dot, 5e-3);
 }
 
 TEST(PendulumCartModelTest, SignConventions) {
