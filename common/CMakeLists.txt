@@ -1,5 +1,6 @@
 # Vocabulary types shared by the environments, the server and the client.
 add_library(gymrpc_common
+  atomic_file.cc
   env_spec.cc
   rng.cc
   space.cc

@@ -31,7 +31,7 @@ target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)
 
 # The training loop and gymrpc-train.
-add_library(gymrpc_train train/atomic_file.cc train/checkpoint.cc train/command_line.cc
+add_library(gymrpc_train train/checkpoint.cc train/command_line.cc
                          train/connection_flags.cc train/csv_writer.cc train/kwargs_flag.cc
                          train/loop.cc train/progress_line.cc train/run_settings.cc
                          train/run_training.cc train/training_run.cc train/vector_loop.cc)

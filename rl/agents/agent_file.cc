@@ -1,11 +1,11 @@
 #include "rl/agents/agent_file.h"
 
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "common/atomic_file.h"
 
 namespace gymrpc::agents {
 namespace {
@@ -21,20 +21,7 @@ absl::Status AgentFile::Save(const std::string& path) const {
   for (const std::string& network : networks) {
     absl::StrAppend(&bytes, network.size(), "\n", network);
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) return absl::UnavailableError(absl::StrCat("cannot write agent file ", tmp));
-  }
-  std::error_code error;
-  std::filesystem::rename(tmp, path, error);
-  if (error) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot rename ", tmp, " to ", path, ": ", error.message()));
-  }
-  return absl::OkStatus();
+  return WriteFileAtomically(path, bytes);
 }
 
 absl::StatusOr<AgentFile> AgentFile::Load(const std::string& path, const std::string& kind,

@@ -20,7 +20,7 @@ struct AgentFile {
   std::map<std::string, std::string> fields;  // includes "kind"
   std::vector<std::string> networks;
 
-  // Written to path.tmp and renamed over path.
+  // Written atomically (common/atomic_file.h): a failed save leaves the old file whole.
   absl::Status Save(const std::string& path) const;
   // NotFound / DataLoss with the path; then InvalidArgument when the kind is not `kind` or a
   // field of `expected` differs (naming both values).

@@ -8,6 +8,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "common/atomic_file.h"
 #include "rl/agents/exploration.h"
 
 namespace gymrpc::agents {
@@ -82,12 +83,7 @@ absl::Status QTable::Save(const std::string& path, const std::string& kind,
   out.reserve(out.size() + 8 * values_.size());
   for (double value : values_) AppendLittleEndian(value, out);
 
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) return absl::NotFoundError(absl::StrCat("cannot open ", path, " for writing"));
-  file.write(out.data(), static_cast<std::streamsize>(out.size()));
-  file.close();
-  if (!file) return absl::DataLossError(absl::StrCat("writing ", path, " failed"));
-  return absl::OkStatus();
+  return WriteFileAtomically(path, out);
 }
 
 absl::StatusOr<QTableFile> QTable::Load(const std::string& path, const std::string& expected_kind) {

@@ -58,7 +58,8 @@ class QTable {
 
   // Writes the file described above; `kind` names the agent ("q_learning") and `metadata`
   // holds more "key value" lines (keys without spaces, values without newlines, neither
-  // "kind", "states", "actions" nor "data").
+  // "kind", "states", "actions" nor "data"), atomically (common/atomic_file.h): a failed save
+  // leaves the old file whole. InvalidArgument for metadata that cannot be stored.
   absl::Status Save(const std::string& path, const std::string& kind,
                     const std::map<std::string, std::string>& metadata) const;
   // Reads a file written by Save. Errors name the file and the problem: it cannot be read

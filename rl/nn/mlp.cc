@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "common/atomic_file.h"
 #include "common/rng.h"
 #include "common/status_macros.h"
 
@@ -186,28 +187,6 @@ absl::StatusOr<std::string> ReadFile(const std::string& path) {
   std::fclose(file);
   if (failed) return absl::ErrnoToStatus(error, absl::StrCat("cannot read ", path));
   return contents;
-}
-
-absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents) {
-  const std::string temporary = absl::StrCat(path, ".tmp");
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) return absl::ErrnoToStatus(errno, absl::StrCat("cannot create ", temporary));
-  bool ok = std::fwrite(contents.data(), 1, contents.size(), file) == contents.size();
-  int error = ok ? 0 : errno;
-  if (std::fclose(file) != 0 && ok) {
-    ok = false;
-    error = errno;
-  }
-  if (!ok) {
-    std::remove(temporary.c_str());
-    return absl::ErrnoToStatus(error != 0 ? error : EIO, absl::StrCat("cannot write ", temporary));
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    error = errno;
-    std::remove(temporary.c_str());
-    return absl::ErrnoToStatus(error, absl::StrCat("cannot rename ", temporary, " to ", path));
-  }
-  return absl::OkStatus();
 }
 
 // dst = lhs * rhs, or dst += lhs * rhs if accumulate, as Eigen products over tiles small enough

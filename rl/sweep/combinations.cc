@@ -2,9 +2,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "common/atomic_file.h"
 #include "rl/sweep/csv_fields.h"
 #include "rl/sweep/evaluation_file.h"
-#include "rl/train/atomic_file.h"
 
 namespace gymrpc::sweep {
 namespace {
@@ -77,12 +77,12 @@ absl::Status WriteCombinationsFile(const std::string& path, const Grid& grid,
     }
     text += JoinCsvFields(row) + "\n";
   }
-  return train::WriteFileAtomically(path, text);
+  return WriteFileAtomically(path, text);
 }
 
 absl::Status WriteBaselineFile(const std::string& path, const Baseline& baseline) {
   const train::Evaluation& evaluation = baseline.evaluation;
-  return train::WriteFileAtomically(
+  return WriteFileAtomically(
       path,
       absl::StrCat("baseline,episodes,eval_mean_return,eval_max_return,eval_min_return,"
                    "eval_std_return\n",

@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "rl/train/atomic_file.h"
+#include "common/atomic_file.h"
 
 namespace gymrpc::sweep {
 
@@ -16,7 +16,7 @@ absl::Status WriteEvaluationFile(const std::string& path, const train::Evaluatio
                     absl::StrFormat("%.10g", evaluation.returns[k]), ",", evaluation.lengths[k],
                     "\n");
   }
-  return train::WriteFileAtomically(path, text);
+  return WriteFileAtomically(path, text);
 }
 
 double MaxReturn(const train::Evaluation& evaluation) {

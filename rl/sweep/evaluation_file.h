@@ -12,7 +12,8 @@
 
 namespace gymrpc::sweep {
 
-// Episode k was reset with first_seed + k. Written atomically; Unavailable when it cannot be.
+// Episode k was reset with first_seed + k. Written atomically (common/atomic_file.h), whose
+// errors name the file.
 absl::Status WriteEvaluationFile(const std::string& path, const train::Evaluation& evaluation,
                                  uint64_t first_seed);
 

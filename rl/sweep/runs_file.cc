@@ -10,10 +10,10 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "common/atomic_file.h"
 #include "common/status_macros.h"
 #include "common/text_file.h"
 #include "rl/sweep/csv_fields.h"
-#include "rl/train/atomic_file.h"
 
 namespace gymrpc::sweep {
 namespace {
@@ -138,7 +138,7 @@ absl::StatusOr<std::unique_ptr<RunsFile>> RunsFile::Open(
       }
     }
   }
-  RETURN_IF_ERROR(train::WriteFileAtomically(path, kept));
+  RETURN_IF_ERROR(WriteFileAtomically(path, kept));
   file->out_.open(path, std::ios::out | std::ios::app);
   if (!file->out_) {
     return absl::UnavailableError(

@@ -52,8 +52,8 @@ struct RunRecord {
 class RunsFile {
  public:
   // Opens (or creates) `path` for a sweep over these hyperparameters. FailedPrecondition when
-  // the file's header is not this sweep's (it swept other hyperparameters); Unavailable when it
-  // cannot be written.
+  // the file's header is not this sweep's (it swept other hyperparameters); WriteFileAtomically's
+  // errors when it cannot be rewritten, Unavailable when it cannot then be appended to.
   static absl::StatusOr<std::unique_ptr<RunsFile>> Open(const std::string& path,
                                                         const std::vector<std::string>& axis_names);
 

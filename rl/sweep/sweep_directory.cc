@@ -12,9 +12,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "common/atomic_file.h"
 #include "common/status_macros.h"
 #include "common/text_file.h"
-#include "rl/train/atomic_file.h"
 
 namespace gymrpc::sweep {
 namespace {
@@ -60,8 +60,8 @@ absl::StatusOr<std::unique_ptr<SweepDirectory>> SweepDirectory::Open(
   if (absl::StatusOr<std::string> existing = ReadWholeFile(settings_path); existing.ok()) {
     RETURN_IF_ERROR(CompareSettings(settings_path, *existing, settings));
   } else {
-    RETURN_IF_ERROR(train::WriteFileAtomically(settings_path,
-                                               absl::StrCat(absl::StrJoin(settings, "\n"), "\n")));
+    RETURN_IF_ERROR(
+        WriteFileAtomically(settings_path, absl::StrCat(absl::StrJoin(settings, "\n"), "\n")));
   }
   return directory;
 }

@@ -19,7 +19,8 @@ class SweepDirectory {
   // Creates `dir` (and dir/runs) if needed and locks it; writes `settings` to settings.txt, or
   // checks that the file already there holds the same lines. FailedPrecondition when another
   // process holds the directory or its settings differ (naming the first difference);
-  // Unavailable when it cannot be created or written.
+  // Unavailable when it or its lock file cannot be created; WriteFileAtomically's errors when
+  // settings.txt cannot be written.
   static absl::StatusOr<std::unique_ptr<SweepDirectory>> Open(
       const std::string& dir, const std::vector<std::string>& settings);
   ~SweepDirectory();

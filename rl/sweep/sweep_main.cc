@@ -33,6 +33,7 @@
 #include "absl/strings/str_join.h"
 #include "client_cpp/channel.h"
 #include "client_cpp/remote_env.h"
+#include "common/atomic_file.h"
 #include "common/status_macros.h"
 #include "rl/sweep/baseline.h"
 #include "rl/sweep/combinations.h"
@@ -45,7 +46,6 @@
 #include "rl/sweep/sweep_flags.h"
 #include "rl/sweep/sweep_progress.h"
 #include "rl/sweep/sweep_run.h"
-#include "rl/train/atomic_file.h"
 
 extern char** environ;
 
@@ -266,8 +266,8 @@ absl::StatusOr<int> Run(int argc, char** argv) {
   report.already_finished = already_finished;
   report.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  RETURN_IF_ERROR(train::WriteFileAtomically(directory->Path("summary.md"),
-                                             SummaryMarkdown(sweep.grid, report)));
+  RETURN_IF_ERROR(
+      WriteFileAtomically(directory->Path("summary.md"), SummaryMarkdown(sweep.grid, report)));
 
   std::cout << "sweep: ran " << report.ran << " runs (" << report.failures.size() << " failed), "
             << already_finished << " had finished before, in "

@@ -8,9 +8,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "common/atomic_file.h"
 #include "common/status_macros.h"
 #include "common/text_file.h"
-#include "rl/train/atomic_file.h"
 
 namespace gymrpc::train {
 namespace {

@@ -6,7 +6,7 @@
 // counts of steps, episodes and evaluations done, the best evaluation, whether it stopped the
 // run, the wall time so far, and the agent file saved with it, DIR/checkpoint_policy_N (N
 // numbers the run's checkpoints). The agent goes to its new file first and the checkpoint file
-// is then replaced atomically (atomic_file.h), so a process killed at any instant leaves a
+// is then replaced atomically (common/atomic_file.h), so a process killed at any instant leaves a
 // checkpoint that names a whole agent file; older agent files are removed after.
 #ifndef GYMRPC_RL_TRAIN_CHECKPOINT_H_
 #define GYMRPC_RL_TRAIN_CHECKPOINT_H_
@@ -40,7 +40,7 @@ struct Checkpoint {
 
 // Saves `agent` to DIR/checkpoint_policy_<checkpoint.number>, then writes `checkpoint` naming it
 // to DIR/checkpoint, then removes the agent files of earlier checkpoints. The errors of the
-// agent's Save, or Unavailable naming the file that could not be written.
+// agent's Save, or WriteFileAtomically's, naming the file that could not be written.
 absl::Status SaveCheckpoint(const std::string& dir, const agents::Agent& agent,
                             Checkpoint checkpoint);
 

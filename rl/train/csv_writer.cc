@@ -6,9 +6,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "common/atomic_file.h"
 #include "common/status_macros.h"
 #include "common/text_file.h"
-#include "rl/train/atomic_file.h"
 
 namespace gymrpc::train {
 
