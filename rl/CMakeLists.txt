@@ -4,7 +4,7 @@
 add_subdirectory(tensorboard)
 
 # Neural networks on Eigen: MLP, losses, Adam.
-add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc)
+add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc nn/mlp_file.cc)
 target_link_libraries(gymrpc_nn PUBLIC gymrpc_common Eigen3::Eigen)
 gymrpc_set_warnings(gymrpc_nn)
 

@@ -15,7 +15,7 @@ namespace gymrpc::agents {
 
 // The file format of the neural agents (DQN, DDPG): a text header of "key value" lines, the
 // first "gymrpc-agent 1" and one of them "kind NAME", ended by "end", then each network as a
-// line with its byte count followed by nn::BasicMlp::Serialize bytes.
+// line with its byte count followed by nn::SerializeMlp bytes (nn/mlp_file.h).
 struct AgentFile {
   std::map<std::string, std::string> fields;  // includes "kind"
   std::vector<std::string> networks;

@@ -10,6 +10,7 @@
 #include "rl/agents/dqn.h"
 #include "rl/agents/rng_streams.h"
 #include "rl/nn/loss.h"
+#include "rl/nn/mlp_file.h"
 
 namespace gymrpc::agents {
 namespace {
@@ -251,7 +252,7 @@ absl::Status DdpgAgent::Save(const std::string& path) const {
   file.fields = FileFields();
   file.fields["kind"] = "ddpg";
   file.fields["steps"] = absl::StrCat(steps_);
-  file.networks = {actor_.Serialize(), critic_.Serialize()};
+  file.networks = {nn::SerializeMlp(actor_), nn::SerializeMlp(critic_)};
   return file.Save(path);
 }
 
@@ -263,10 +264,10 @@ absl::Status DdpgAgent::Load(const std::string& path) {
   }
   nn::Mlp actor = actor_;
   nn::Mlp critic = critic_;
-  if (absl::Status s = actor.Deserialize(file.networks[0]); !s.ok()) {
+  if (absl::Status s = nn::DeserializeMlp(file.networks[0], &actor); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("agent file ", path, ": actor: ", s.message()));
   }
-  if (absl::Status s = critic.Deserialize(file.networks[1]); !s.ok()) {
+  if (absl::Status s = nn::DeserializeMlp(file.networks[1], &critic); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("agent file ", path, ": critic: ", s.message()));
   }
   actor_ = std::move(actor);

@@ -15,6 +15,7 @@
 #include "rl/agents/exploration.h"
 #include "rl/agents/rng_streams.h"
 #include "rl/nn/loss.h"
+#include "rl/nn/mlp_file.h"
 
 namespace gymrpc::agents {
 absl::StatusOr<DqnConfig> ReadDqnConfig(Hyperparameters& h) {
@@ -265,7 +266,7 @@ absl::Status DqnAgent::Save(const std::string& path) const {
   file.fields = FileFields();
   file.fields["kind"] = "dqn";
   file.fields["steps"] = absl::StrCat(steps_);
-  file.networks.push_back(q_.Serialize());
+  file.networks.push_back(nn::SerializeMlp(q_));
   return file.Save(path);
 }
 
@@ -276,7 +277,7 @@ absl::Status DqnAgent::Load(const std::string& path) {
     return absl::DataLossError(absl::StrCat("agent file ", path, ": bad steps"));
   }
   nn::Mlp q = q_;
-  if (absl::Status status = q.Deserialize(file.networks[0]); !status.ok()) {
+  if (absl::Status status = nn::DeserializeMlp(file.networks[0], &q); !status.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("agent file ", path, ": Q network: ", status.message()));
   }

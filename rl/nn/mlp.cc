@@ -1,68 +1,30 @@
 #include "rl/nn/mlp.h"
 
 #include <algorithm>
-#include <bit>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "common/atomic_file.h"
 #include "common/rng.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::nn {
-namespace {
 
-constexpr int kMaxLayerSize = 1 << 20;
-constexpr int kMaxLayerSizes = 64;  // input + up to 62 hidden + output
-constexpr uint64_t kMaxParameters = uint64_t{1} << 28;
-
-constexpr char kMagic[8] = {'G', 'Y', 'M', 'R', 'P', 'C', 'N', 'N'};
-constexpr uint32_t kFormatVersion = 1;
-// magic, version, scalar size, two activations, K; then K sizes, the count, the parameters.
-constexpr size_t kFixedHeaderBytes = 8 + 4 * 5;
-constexpr size_t kHashBytes = 8;
-constexpr uint64_t kMaxFileBytes =
-    kFixedHeaderBytes + 4 * kMaxLayerSizes + 8 + 8 * kMaxParameters + kHashBytes;
-
-uint64_t Fnv1a64(absl::string_view bytes) {
-  uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
+std::string LayerSizesString(const std::vector<int>& layer_sizes) {
+  return absl::StrJoin(layer_sizes, "-");
 }
 
-void AppendUint(std::string& out, uint64_t value, int bytes) {
-  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
-}
-
-uint64_t ReadUint(absl::string_view bytes, size_t offset, int width) {
-  uint64_t value = 0;
-  for (int i = 0; i < width; ++i) {
-    value |= uint64_t{static_cast<unsigned char>(bytes[offset + i])} << (8 * i);
-  }
-  return value;
-}
-
-template <typename T>
-using Bits = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
-
-std::string SizesString(const std::vector<int>& sizes) { return absl::StrJoin(sizes, "-"); }
-
-// The number of parameters of a network of these layer sizes (each in 1 .. kMaxLayerSize).
-uint64_t CountParameters(const std::vector<int>& sizes) {
+uint64_t CountParameters(const std::vector<int>& layer_sizes) {
   uint64_t count = 0;
-  for (size_t i = 0; i + 1 < sizes.size(); ++i) {
-    count += static_cast<uint64_t>(sizes[i + 1]) * (static_cast<uint64_t>(sizes[i]) + 1);
+  for (size_t i = 0; i + 1 < layer_sizes.size(); ++i) {
+    count +=
+        static_cast<uint64_t>(layer_sizes[i + 1]) * (static_cast<uint64_t>(layer_sizes[i]) + 1);
   }
   return count;
 }
+
+namespace {
 
 absl::Status ValidateSizes(const std::vector<int>& sizes) {
   if (sizes.size() < 2 || sizes.size() > static_cast<size_t>(kMaxLayerSizes)) {
@@ -80,113 +42,11 @@ absl::Status ValidateSizes(const std::vector<int>& sizes) {
     }
   }
   if (const uint64_t count = CountParameters(sizes); count > kMaxParameters) {
-    return absl::InvalidArgumentError(absl::StrCat("layer sizes ", SizesString(sizes), " make ",
-                                                   count, " parameters, more than the limit ",
-                                                   kMaxParameters));
+    return absl::InvalidArgumentError(
+        absl::StrCat("layer sizes ", LayerSizesString(sizes), " make ", count,
+                     " parameters, more than the limit ", kMaxParameters));
   }
   return absl::OkStatus();
-}
-
-// A serialized network, checked against the format but not yet against any network.
-struct ParsedNetwork {
-  uint32_t scalar_bytes = 0;
-  Activation hidden_activation = Activation::kRelu;
-  Activation output_activation = Activation::kIdentity;
-  std::vector<int> sizes;
-  absl::string_view parameters;  // count * scalar_bytes bytes
-};
-
-absl::StatusOr<ParsedNetwork> Parse(absl::string_view bytes) {
-  if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
-    return absl::DataLossError("not a gymrpc network (the file does not start with GYMRPCNN)");
-  }
-  if (bytes.size() < kFixedHeaderBytes) {
-    return absl::DataLossError(absl::StrCat(
-        "truncated: ", bytes.size(), " bytes, shorter than the header's ", kFixedHeaderBytes));
-  }
-  ParsedNetwork parsed;
-  const uint64_t version = ReadUint(bytes, 8, 4);
-  if (version != kFormatVersion) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("format version ", version, "; this build reads version ", kFormatVersion));
-  }
-  parsed.scalar_bytes = static_cast<uint32_t>(ReadUint(bytes, 12, 4));
-  if (parsed.scalar_bytes != 4 && parsed.scalar_bytes != 8) {
-    return absl::DataLossError(
-        absl::StrCat("scalar size ", parsed.scalar_bytes, " bytes; allowed: 4 or 8"));
-  }
-  const uint32_t activations[2] = {static_cast<uint32_t>(ReadUint(bytes, 16, 4)),
-                                   static_cast<uint32_t>(ReadUint(bytes, 20, 4))};
-  for (int i = 0; i < 2; ++i) {
-    if (!IsValidActivation(activations[i])) {
-      return absl::DataLossError(absl::StrCat(i == 0 ? "hidden" : "output", " activation code ",
-                                              activations[i], "; allowed: 0, 1, 2"));
-    }
-  }
-  parsed.hidden_activation = static_cast<Activation>(activations[0]);
-  parsed.output_activation = static_cast<Activation>(activations[1]);
-  const uint64_t num_sizes = ReadUint(bytes, 24, 4);
-  if (num_sizes < 2 || num_sizes > kMaxLayerSizes) {
-    return absl::DataLossError(
-        absl::StrCat(num_sizes, " layer sizes; allowed: 2 to ", kMaxLayerSizes));
-  }
-  const size_t count_offset = kFixedHeaderBytes + 4 * num_sizes;
-  const size_t parameters_offset = count_offset + 8;
-  if (bytes.size() < parameters_offset) {
-    return absl::DataLossError(absl::StrCat(
-        "truncated: ", bytes.size(), " bytes, shorter than the header's ", parameters_offset));
-  }
-  for (uint64_t i = 0; i < num_sizes; ++i) {
-    const uint64_t size = ReadUint(bytes, kFixedHeaderBytes + 4 * i, 4);
-    if (size < 1 || size > kMaxLayerSize) {
-      return absl::DataLossError(
-          absl::StrCat("layer size ", i, " is ", size, "; allowed: 1 to ", kMaxLayerSize));
-    }
-    parsed.sizes.push_back(static_cast<int>(size));
-  }
-  const uint64_t count = ReadUint(bytes, count_offset, 8);
-  const uint64_t expected_count = CountParameters(parsed.sizes);
-  if (count != expected_count || count > kMaxParameters) {
-    return absl::DataLossError(
-        absl::StrCat("parameter count ", count, " does not match layer sizes ",
-                     SizesString(parsed.sizes), " (", expected_count, " parameters)"));
-  }
-  const uint64_t expected_bytes = parameters_offset + count * parsed.scalar_bytes + kHashBytes;
-  if (bytes.size() < expected_bytes) {
-    return absl::DataLossError(absl::StrCat("truncated: ", bytes.size(), " bytes, the header (",
-                                            SizesString(parsed.sizes), ") needs ", expected_bytes));
-  }
-  if (bytes.size() > expected_bytes) {
-    return absl::DataLossError(
-        absl::StrCat(bytes.size() - expected_bytes, " trailing bytes after the network"));
-  }
-  const size_t hash_offset = bytes.size() - kHashBytes;
-  if (ReadUint(bytes, hash_offset, 8) != Fnv1a64(bytes.substr(0, hash_offset))) {
-    return absl::DataLossError("hash mismatch: the contents are corrupt");
-  }
-  parsed.parameters = bytes.substr(parameters_offset, count * parsed.scalar_bytes);
-  return parsed;
-}
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return absl::ErrnoToStatus(errno, absl::StrCat("cannot open ", path));
-  std::string contents;
-  char buffer[1 << 16];
-  size_t read;
-  while ((read = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
-    contents.append(buffer, read);
-    if (contents.size() > kMaxFileBytes) {
-      std::fclose(file);
-      return absl::DataLossError(
-          absl::StrCat(path, " is larger than any network file (", kMaxFileBytes, " bytes)"));
-    }
-  }
-  const bool failed = std::ferror(file) != 0;
-  const int error = errno;
-  std::fclose(file);
-  if (failed) return absl::ErrnoToStatus(error, absl::StrCat("cannot read ", path));
-  return contents;
 }
 
 // dst = lhs * rhs, or dst += lhs * rhs if accumulate, as Eigen products over tiles small enough
@@ -290,29 +150,6 @@ absl::StatusOr<BasicMlp<T>> BasicMlp<T>::Create(const MlpConfig& config, uint64_
 }
 
 template <typename T>
-absl::StatusOr<BasicMlp<T>> BasicMlp<T>::FromBytes(absl::string_view bytes) {
-  ASSIGN_OR_RETURN(ParsedNetwork parsed, Parse(bytes));
-  if (parsed.scalar_bytes != sizeof(T)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("the network holds float", 8 * parsed.scalar_bytes,
-                     " parameters; this is a float", 8 * sizeof(T), " network"));
-  }
-  BasicMlp net(std::move(parsed.sizes), parsed.hidden_activation, parsed.output_activation);
-  RETURN_IF_ERROR(net.Deserialize(bytes));
-  return net;
-}
-
-template <typename T>
-absl::StatusOr<BasicMlp<T>> BasicMlp<T>::FromFile(const std::string& path) {
-  ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
-  absl::StatusOr<BasicMlp> net = FromBytes(bytes);
-  if (!net.ok()) {
-    return absl::Status(net.status().code(), absl::StrCat(path, ": ", net.status().message()));
-  }
-  return net;
-}
-
-template <typename T>
 bool BasicMlp<T>::SameShape(const BasicMlp& other) const {
   return sizes_ == other.sizes_ && hidden_activation_ == other.hidden_activation_ &&
          output_activation_ == other.output_activation_;
@@ -320,7 +157,7 @@ bool BasicMlp<T>::SameShape(const BasicMlp& other) const {
 
 template <typename T>
 std::string BasicMlp<T>::ShapeString() const {
-  return absl::StrCat(SizesString(sizes_), " ", ActivationName(hidden_activation_), "/",
+  return absl::StrCat(LayerSizesString(sizes_), " ", ActivationName(hidden_activation_), "/",
                       ActivationName(output_activation_));
 }
 
@@ -472,57 +309,6 @@ absl::Status BasicMlp<T>::SoftUpdateFrom(const BasicMlp& source, T tau) {
         absl::StrCat("SoftUpdateFrom: tau is ", tau, "; allowed: 0 to 1"));
   }
   params_ = tau * source.params_ + (T{1} - tau) * params_;
-  return absl::OkStatus();
-}
-
-template <typename T>
-std::string BasicMlp<T>::Serialize() const {
-  std::string out(kMagic, sizeof(kMagic));
-  out.reserve(kFixedHeaderBytes + 4 * sizes_.size() + 8 + sizeof(T) * params_.size() + kHashBytes);
-  AppendUint(out, kFormatVersion, 4);
-  AppendUint(out, sizeof(T), 4);
-  AppendUint(out, static_cast<uint32_t>(hidden_activation_), 4);
-  AppendUint(out, static_cast<uint32_t>(output_activation_), 4);
-  AppendUint(out, sizes_.size(), 4);
-  for (const int size : sizes_) AppendUint(out, static_cast<uint64_t>(size), 4);
-  AppendUint(out, static_cast<uint64_t>(params_.size()), 8);
-  for (const T value : Parameters()) AppendUint(out, std::bit_cast<Bits<T>>(value), sizeof(T));
-  AppendUint(out, Fnv1a64(out), 8);
-  return out;
-}
-
-template <typename T>
-absl::Status BasicMlp<T>::Deserialize(absl::string_view bytes) {
-  ASSIGN_OR_RETURN(const ParsedNetwork parsed, Parse(bytes));
-  if (parsed.sizes != sizes_ || parsed.hidden_activation != hidden_activation_ ||
-      parsed.output_activation != output_activation_) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "the network is ", SizesString(parsed.sizes), " ", ActivationName(parsed.hidden_activation),
-        "/", ActivationName(parsed.output_activation), ", this network is ", ShapeString()));
-  }
-  if (parsed.scalar_bytes != sizeof(T)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("the network holds float", 8 * parsed.scalar_bytes,
-                     " parameters; this is a float", 8 * sizeof(T), " network"));
-  }
-  for (Eigen::Index i = 0; i < params_.size(); ++i) {
-    params_(i) = std::bit_cast<T>(static_cast<Bits<T>>(
-        ReadUint(parsed.parameters, static_cast<size_t>(i) * sizeof(T), sizeof(T))));
-  }
-  return absl::OkStatus();
-}
-
-template <typename T>
-absl::Status BasicMlp<T>::Save(const std::string& path) const {
-  return WriteFileAtomically(path, Serialize());
-}
-
-template <typename T>
-absl::Status BasicMlp<T>::Load(const std::string& path) {
-  ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
-  if (absl::Status status = Deserialize(bytes); !status.ok()) {
-    return absl::Status(status.code(), absl::StrCat(path, ": ", status.message()));
-  }
   return absl::OkStatus();
 }
 

@@ -33,22 +33,7 @@
 // Backward point into those buffers: they are valid until the next non-const call. The products
 // run on the calling thread (Eigen without OpenMP).
 //
-// File format (Serialize / Save; all integers little-endian, scalars IEEE-754 little-endian):
-//   offset  size      field
-//   0       8         magic "GYMRPCNN"
-//   8       4         u32 format version, 1
-//   12      4         u32 scalar size in bytes: 4 (float32) or 8 (float64)
-//   16      4         u32 hidden activation (Activation's value: 0 identity, 1 relu, 2 tanh)
-//   20      4         u32 output activation
-//   24      4         u32 K, the number of layer sizes (2 <= K <= 64)
-//   28      4 K       u32 layer sizes: input, hidden..., output (each 1 .. 2^20)
-//   28+4K   8         u64 parameter count, sum over layers of size[l+1] * (size[l] + 1)
-//   36+4K   s N       the N parameters, in Parameters() order
-//   end-8   8         u64 FNV-1a 64-bit hash of every byte before it
-// Loading checks each field, the total length (a truncated file or trailing bytes are errors),
-// the hash (a flipped bit is an error) and, when loading into an existing network, that layer
-// sizes, activations and scalar type match; every problem is an absl::Status naming it, and a
-// failed load leaves the network unchanged.
+// Saving and loading: mlp_file.h, the network file format.
 //
 // Not thread-safe: Forward and Backward write the workspace. Copyable (a copy is independent)
 // and movable.
@@ -63,10 +48,20 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "absl/strings/string_view.h"
 #include "rl/nn/activation.h"
 
 namespace gymrpc::nn {
+
+// The limits of a network's shape, which Create and the file format (mlp_file.h) check.
+inline constexpr int kMaxLayerSize = 1 << 20;
+inline constexpr int kMaxLayerSizes = 64;  // input + up to 62 hidden + output
+inline constexpr uint64_t kMaxParameters = uint64_t{1} << 28;
+
+// The number of parameters of a network of these layer sizes (input, hidden..., output): the
+// sum over layers of size[l+1] * (size[l] + 1).
+uint64_t CountParameters(const std::vector<int>& layer_sizes);
+// "4-64-64-2": for messages.
+std::string LayerSizesString(const std::vector<int>& layer_sizes);
 
 struct MlpConfig {
   int input_size = 0;
@@ -97,11 +92,6 @@ class BasicMlp {
   // finite.
   static absl::StatusOr<BasicMlp> Create(const MlpConfig& config, uint64_t seed);
 
-  // A network of the shape, activations and parameters a Serialize'd string or a Save'd file
-  // holds (it must hold this scalar type).
-  static absl::StatusOr<BasicMlp> FromBytes(absl::string_view bytes);
-  static absl::StatusOr<BasicMlp> FromFile(const std::string& path);
-
   int input_size() const { return sizes_.front(); }
   int output_size() const { return sizes_.back(); }
   // Dense layers, hidden layers + 1.
@@ -111,7 +101,7 @@ class BasicMlp {
   Activation hidden_activation() const { return hidden_activation_; }
   Activation output_activation() const { return output_activation_; }
   Eigen::Index num_parameters() const { return params_.size(); }
-  // Same layer sizes and activations (what CopyFrom, SoftUpdateFrom and Load require).
+  // Same layer sizes and activations (what CopyFrom, SoftUpdateFrom and loading require).
   bool SameShape(const BasicMlp& other) const;
   // "4-64-64-2 relu/identity": for messages.
   std::string ShapeString() const;
@@ -166,19 +156,6 @@ class BasicMlp {
   // Soft (Polyak) target update: parameters <- tau * source + (1 - tau) * parameters.
   // InvalidArgument unless SameShape(source) and 0 <= tau <= 1.
   absl::Status SoftUpdateFrom(const BasicMlp& source, T tau);
-
-  // The file format in the header comment.
-  std::string Serialize() const;
-  // Parameters <- those of a serialized network of the same shape and scalar type. DataLoss for
-  // a damaged string (bad magic, truncated, trailing bytes, hash mismatch), InvalidArgument for a
-  // well-formed network of another shape, scalar type or format version.
-  absl::Status Deserialize(absl::string_view bytes);
-
-  // Serialize to a file, written to `path`.tmp and renamed over `path`, so that an interrupted
-  // save never leaves a half-written file under the name.
-  absl::Status Save(const std::string& path) const;
-  // Deserialize from a file; errors name the path.
-  absl::Status Load(const std::string& path);
 
  private:
   // Offsets of a layer's W and b in the parameter (and gradient) vector.

@@ -1,6 +1,6 @@
 // BasicMlp: construction, seeded initialisation, parameter layout, forward on hand-computed
-// cases, the workspace, gradient accumulation, target updates, and save / load. The backward
-// pass itself is checked against finite differences in nn_test.cc.
+// cases, the workspace, gradient accumulation, target updates, and save / load (mlp_file.h). The
+// backward pass itself is checked against finite differences in nn_test.cc.
 #include "rl/nn/mlp.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@
 #include "common/rng.h"
 #include "gmock/gmock.h"
 #include "rl/nn/activation.h"
+#include "rl/nn/mlp_file.h"
 #include "tests/scratch_dir.h"
 
 namespace gymrpc::nn {
@@ -457,18 +458,18 @@ TEST(MlpTest, TargetUpdatesRejectOtherShapesAndBadTau) {
 TEST(MlpSaveTest, SerializeRoundTripIsBitExact) {
   const MlpConfig config = Config(6, {12, 24, 48, 24, 12}, 3, Activation::kTanh, Activation::kTanh);
   const Mlp net = *Mlp::Create(config, 5);
-  const std::string bytes = net.Serialize();
+  const std::string bytes = SerializeMlp(net);
   EXPECT_EQ(bytes.size(), 36 + 4 * 7 + 4 * static_cast<size_t>(net.num_parameters()) + 8);
   EXPECT_EQ(bytes.substr(0, 8), "GYMRPCNN");
 
-  const absl::StatusOr<Mlp> restored = Mlp::FromBytes(bytes);
+  const absl::StatusOr<Mlp> restored = MlpFromBytes<float>(bytes);
   ASSERT_TRUE(restored.ok()) << restored.status();
   EXPECT_TRUE(restored->SameShape(net));
   EXPECT_TRUE(BitEqual(restored->Parameters(), net.Parameters()));
-  EXPECT_EQ(restored->Serialize(), bytes);
+  EXPECT_EQ(SerializeMlp(*restored), bytes);
 
   Mlp other = *Mlp::Create(config, 6);
-  ASSERT_TRUE(other.Deserialize(bytes).ok());
+  ASSERT_TRUE(DeserializeMlp(bytes, &other).ok());
   EXPECT_TRUE(BitEqual(other.Parameters(), net.Parameters()));
 }
 
@@ -481,104 +482,104 @@ TEST(MlpSaveTest, SpecialValuesRoundTripBitExactly) {
                            1e308,
                            -1.0 / 3.0};
   for (size_t i = 0; i < net.Parameters().size(); ++i) net.Parameters()[i] = values[i];
-  const MlpD restored = *MlpD::FromBytes(net.Serialize());
+  const MlpD restored = *MlpFromBytes<double>(SerializeMlp(net));
   EXPECT_TRUE(BitEqual(restored.Parameters(), net.Parameters()));
 }
 
 TEST(MlpSaveTest, SaveAndLoadAFile) {
   const std::string path = TempPath("net.gnn");
   const Mlp net = *Mlp::Create(Config(4, {64, 64}, 2), 9);
-  ASSERT_TRUE(net.Save(path).ok());
+  ASSERT_TRUE(SaveMlp(net, path).ok());
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   std::ifstream in(path, std::ios::binary);
   const std::string on_disk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(on_disk, net.Serialize());
+  EXPECT_EQ(on_disk, SerializeMlp(net));
 
   Mlp loaded = *Mlp::Create(Config(4, {64, 64}, 2), 10);
-  ASSERT_TRUE(loaded.Load(path).ok());
+  ASSERT_TRUE(LoadMlp(path, &loaded).ok());
   EXPECT_TRUE(BitEqual(loaded.Parameters(), net.Parameters()));
-  const absl::StatusOr<Mlp> from_file = Mlp::FromFile(path);
+  const absl::StatusOr<Mlp> from_file = MlpFromFile<float>(path);
   ASSERT_TRUE(from_file.ok()) << from_file.status();
   EXPECT_TRUE(BitEqual(from_file->Parameters(), net.Parameters()));
 
   // Saving over an existing file replaces it.
   const Mlp second = *Mlp::Create(Config(4, {64, 64}, 2), 11);
-  ASSERT_TRUE(second.Save(path).ok());
-  ASSERT_TRUE(loaded.Load(path).ok());
+  ASSERT_TRUE(SaveMlp(second, path).ok());
+  ASSERT_TRUE(LoadMlp(path, &loaded).ok());
   EXPECT_TRUE(BitEqual(loaded.Parameters(), second.Parameters()));
 }
 
 TEST(MlpSaveTest, FileErrorsNameThePath) {
   Mlp net = *Mlp::Create(Config(2, {3}, 1), 0);
   const std::string missing = TempPath("does_not_exist.gnn");
-  const absl::Status load = net.Load(missing);
+  const absl::Status load = LoadMlp(missing, &net);
   EXPECT_EQ(load.code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(load.message(), HasSubstr(missing));
-  EXPECT_EQ(Mlp::FromFile(missing).status().code(), absl::StatusCode::kNotFound);
-  const absl::Status save = net.Save(TempPath("no_such_dir/net.gnn"));
+  EXPECT_EQ(MlpFromFile<float>(missing).status().code(), absl::StatusCode::kNotFound);
+  const absl::Status save = SaveMlp(net, TempPath("no_such_dir/net.gnn"));
   EXPECT_FALSE(save.ok());
   EXPECT_THAT(save.message(), HasSubstr("no_such_dir"));
 
   const std::string garbage_path = TempPath("garbage.gnn");
   std::ofstream(garbage_path, std::ios::binary) << "hello, not a network";
-  const absl::Status garbage = net.Load(garbage_path);
+  const absl::Status garbage = LoadMlp(garbage_path, &net);
   EXPECT_EQ(garbage.code(), absl::StatusCode::kDataLoss);
   EXPECT_THAT(garbage.message(), HasSubstr(garbage_path));
   EXPECT_THAT(garbage.message(), HasSubstr("GYMRPCNN"));
 }
 
 TEST(MlpSaveTest, LoadingAnotherShapeIsAnErrorNamingBothShapes) {
-  const std::string bytes = Mlp::Create(Config(4, {64, 64}, 2), 0)->Serialize();
+  const std::string bytes = SerializeMlp(*Mlp::Create(Config(4, {64, 64}, 2), 0));
   Mlp smaller = *Mlp::Create(Config(4, {64}, 2), 0);
   const std::vector<float> before(smaller.Parameters().begin(), smaller.Parameters().end());
-  const absl::Status status = smaller.Deserialize(bytes);
+  const absl::Status status = DeserializeMlp(bytes, &smaller);
   EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(status.message(), HasSubstr("4-64-64-2 relu/identity"));
   EXPECT_THAT(status.message(), HasSubstr("4-64-2 relu/identity"));
   EXPECT_TRUE(std::equal(before.begin(), before.end(), smaller.Parameters().begin()));
 
   Mlp tanh_output = *Mlp::Create(Config(4, {64, 64}, 2, Activation::kRelu, Activation::kTanh), 0);
-  EXPECT_THAT(tanh_output.Deserialize(bytes).message(), HasSubstr("relu/tanh"));
+  EXPECT_THAT(DeserializeMlp(bytes, &tanh_output).message(), HasSubstr("relu/tanh"));
 
   MlpD double_net = *MlpD::Create(Config(4, {64, 64}, 2), 0);
-  const absl::Status scalar = double_net.Deserialize(bytes);
+  const absl::Status scalar = DeserializeMlp(bytes, &double_net);
   EXPECT_EQ(scalar.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(scalar.message(), HasSubstr("float32"));
-  EXPECT_EQ(MlpD::FromBytes(bytes).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(MlpFromBytes<double>(bytes).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 // Every truncation and every single flipped bit of a saved network is an error, never a crash
 // or a silently different network.
 TEST(MlpSaveTest, EveryTruncationAndEveryBitFlipIsAnError) {
   Mlp net = *Mlp::Create(Config(2, {3}, 1, Activation::kTanh, Activation::kTanh), 0);
-  const std::string bytes = net.Serialize();
+  const std::string bytes = SerializeMlp(net);
   const std::vector<float> before(net.Parameters().begin(), net.Parameters().end());
   for (size_t length = 0; length < bytes.size(); ++length) {
-    const absl::Status status = net.Deserialize(absl::string_view(bytes).substr(0, length));
+    const absl::Status status = DeserializeMlp(absl::string_view(bytes).substr(0, length), &net);
     EXPECT_EQ(status.code(), absl::StatusCode::kDataLoss) << length << ": " << status;
-    EXPECT_FALSE(Mlp::FromBytes(bytes.substr(0, length)).ok());
+    EXPECT_FALSE(MlpFromBytes<float>(bytes.substr(0, length)).ok());
   }
   for (size_t byte = 0; byte < bytes.size(); ++byte) {
     for (int bit = 0; bit < 8; ++bit) {
       std::string flipped = bytes;
       flipped[byte] = static_cast<char>(flipped[byte] ^ (1 << bit));
-      const absl::Status status = net.Deserialize(flipped);
+      const absl::Status status = DeserializeMlp(flipped, &net);
       EXPECT_FALSE(status.ok()) << byte << " " << bit;
-      EXPECT_FALSE(Mlp::FromBytes(flipped).ok()) << byte << " " << bit;
+      EXPECT_FALSE(MlpFromBytes<float>(flipped).ok()) << byte << " " << bit;
     }
   }
   EXPECT_TRUE(std::equal(before.begin(), before.end(), net.Parameters().begin()));
 
-  const absl::Status trailing = net.Deserialize(bytes + "x");
+  const absl::Status trailing = DeserializeMlp(bytes + "x", &net);
   EXPECT_EQ(trailing.code(), absl::StatusCode::kDataLoss);
   EXPECT_THAT(trailing.message(), HasSubstr("1 trailing bytes"));
   const absl::Status truncated =
-      net.Deserialize(absl::string_view(bytes).substr(0, bytes.size() - 5));
+      DeserializeMlp(absl::string_view(bytes).substr(0, bytes.size() - 5), &net);
   EXPECT_THAT(truncated.message(), HasSubstr("truncated"));
 }
 
 TEST(MlpSaveTest, HeaderFieldsAreChecked) {
-  const std::string bytes = Mlp::Create(Config(2, {3}, 1), 0)->Serialize();
+  const std::string bytes = SerializeMlp(*Mlp::Create(Config(2, {3}, 1), 0));
   const auto with_u32 = [&](size_t offset, uint32_t value) {
     std::string out = bytes;
     for (int i = 0; i < 4; ++i) out[offset + i] = static_cast<char>((value >> (8 * i)) & 0xff);
@@ -603,12 +604,12 @@ TEST(MlpSaveTest, HeaderFieldsAreChecked) {
       {40, 12, "parameter count 12"},
   };
   for (const Case& c : cases) {
-    const absl::StatusOr<Mlp> net = Mlp::FromBytes(with_u32(c.offset, c.value));
+    const absl::StatusOr<Mlp> net = MlpFromBytes<float>(with_u32(c.offset, c.value));
     EXPECT_FALSE(net.ok()) << c.message;
     EXPECT_THAT(net.status().message(), HasSubstr(c.message));
   }
   // A header that names a larger network than the file holds is a truncation.
-  const absl::StatusOr<Mlp> bigger = Mlp::FromBytes(with_u32(32, 4));
+  const absl::StatusOr<Mlp> bigger = MlpFromBytes<float>(with_u32(32, 4));
   EXPECT_THAT(bigger.status().message(), HasSubstr("parameter count"));
 }
 
