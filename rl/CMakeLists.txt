@@ -33,8 +33,8 @@ gymrpc_set_warnings(gymrpc_agents)
 # The training loop and gymrpc-train.
 add_library(gymrpc_train train/checkpoint.cc train/command_line.cc
                          train/connection_flags.cc train/csv_writer.cc train/kwargs_flag.cc
-                         train/loop.cc train/progress_line.cc train/run_settings.cc
-                         train/run_training.cc train/training_run.cc train/vector_loop.cc)
+                         train/loop.cc train/progress_line.cc train/training_settings.cc
+                         train/training_setup.cc train/training_bookkeeping.cc train/vector_loop.cc)
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
                                    absl::str_format)
 gymrpc_set_warnings(gymrpc_train)
@@ -47,9 +47,9 @@ gymrpc_set_warnings(gymrpc-train)
 # (matplotlib: Debian's interpreter when the build found it).
 add_library(gymrpc_sweep sweep/baseline.cc sweep/combinations.cc sweep/csv_fields.cc
                          sweep/evaluation_file.cc sweep/grid.cc sweep/hyperparameter_check.cc
-                         sweep/parallel_runs.cc sweep/run_plan.cc sweep/runs_file.cc
+                         sweep/scheduler.cc sweep/sweep_plan.cc sweep/runs_csv.cc
                          sweep/summary.cc sweep/sweep_directory.cc sweep/sweep_flags.cc
-                         sweep/sweep_progress.cc sweep/sweep_run.cc)
+                         sweep/sweep_progress.cc sweep/train_sweep_run.cc)
 target_link_libraries(gymrpc_sweep PUBLIC gymrpc_train)
 gymrpc_set_warnings(gymrpc_sweep)
 

@@ -4,7 +4,7 @@
 #include "client_cpp/remote_env.h"
 #include "common/status_macros.h"
 #include "rl/sweep/evaluation_file.h"
-#include "rl/train/run_training.h"
+#include "rl/train/training_setup.h"
 
 namespace gymrpc::sweep {
 

@@ -17,8 +17,8 @@
 #include "absl/status/status.h"
 #include "rl/sweep/baseline.h"
 #include "rl/sweep/grid.h"
-#include "rl/sweep/run_plan.h"
-#include "rl/sweep/runs_file.h"
+#include "rl/sweep/runs_csv.h"
+#include "rl/sweep/sweep_plan.h"
 
 namespace gymrpc::sweep {
 

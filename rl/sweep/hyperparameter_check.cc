@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "rl/train/run_training.h"
+#include "rl/train/training_setup.h"
 
 namespace gymrpc::sweep {
 

@@ -14,7 +14,7 @@
 #include "absl/status/statusor.h"
 #include "common/space.h"
 #include "rl/sweep/grid.h"
-#include "rl/train/run_settings.h"
+#include "rl/train/training_settings.h"
 
 namespace gymrpc::sweep {
 

@@ -13,7 +13,7 @@
 #include "rl/sweep/baseline.h"
 #include "rl/sweep/combinations.h"
 #include "rl/sweep/grid.h"
-#include "rl/sweep/runs_file.h"
+#include "rl/sweep/runs_csv.h"
 
 namespace gymrpc::sweep {
 

@@ -11,9 +11,9 @@
 #include "absl/status/statusor.h"
 #include "client_cpp/channel.h"
 #include "rl/sweep/grid.h"
-#include "rl/sweep/run_plan.h"
+#include "rl/sweep/sweep_plan.h"
 #include "rl/train/command_line.h"
-#include "rl/train/run_settings.h"
+#include "rl/train/training_settings.h"
 
 namespace gymrpc::sweep {
 

@@ -39,13 +39,13 @@
 #include "rl/sweep/combinations.h"
 #include "rl/sweep/evaluation_file.h"
 #include "rl/sweep/hyperparameter_check.h"
-#include "rl/sweep/parallel_runs.h"
-#include "rl/sweep/runs_file.h"
+#include "rl/sweep/runs_csv.h"
+#include "rl/sweep/scheduler.h"
 #include "rl/sweep/summary.h"
 #include "rl/sweep/sweep_directory.h"
 #include "rl/sweep/sweep_flags.h"
 #include "rl/sweep/sweep_progress.h"
-#include "rl/sweep/sweep_run.h"
+#include "rl/sweep/train_sweep_run.h"
 
 extern char** environ;
 

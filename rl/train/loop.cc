@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "common/status_macros.h"
-#include "rl/train/training_run.h"
+#include "rl/train/training_bookkeeping.h"
 
 namespace gymrpc::train {
 

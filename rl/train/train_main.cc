@@ -32,8 +32,8 @@
 #include "rl/train/command_line.h"
 #include "rl/train/connection_flags.h"
 #include "rl/train/loop.h"
-#include "rl/train/run_settings.h"
-#include "rl/train/run_training.h"
+#include "rl/train/training_settings.h"
+#include "rl/train/training_setup.h"
 #include "rl/train/vector_loop.h"
 
 namespace gymrpc::train {

@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 #include "common/tensor_value.h"
-#include "rl/train/training_run.h"
+#include "rl/train/training_bookkeeping.h"
 
 namespace gymrpc::train {
 namespace {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "rl/sweep/grid.h"
-#include "rl/sweep/run_plan.h"
+#include "rl/sweep/sweep_plan.h"
 
 namespace gymrpc::sweep {
 namespace {

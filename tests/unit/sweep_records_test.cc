@@ -11,7 +11,7 @@
 
 #include "rl/sweep/combinations.h"
 #include "rl/sweep/csv_fields.h"
-#include "rl/sweep/runs_file.h"
+#include "rl/sweep/runs_csv.h"
 #include "tests/log_files.h"
 #include "tests/scratch_dir.h"
 

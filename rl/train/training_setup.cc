@@ -1,4 +1,4 @@
-#include "rl/train/run_training.h"
+#include "rl/train/training_setup.h"
 
 #include <filesystem>
 #include <system_error>

@@ -1,8 +1,8 @@
 // RunInParallel: a sweep's scheduler. Jobs are handed out in order to `parallel` worker threads,
 // each taking the next job as soon as it is free, and job j goes to server j % num_servers
 // (round-robin, so each server holds about parallel / num_servers runs at a time).
-#ifndef GYMRPC_RL_SWEEP_PARALLEL_RUNS_H_
-#define GYMRPC_RL_SWEEP_PARALLEL_RUNS_H_
+#ifndef GYMRPC_RL_SWEEP_SCHEDULER_H_
+#define GYMRPC_RL_SWEEP_SCHEDULER_H_
 
 #include <chrono>
 #include <cstdint>
@@ -19,4 +19,4 @@ void RunInParallel(int64_t jobs, int parallel, int num_servers,
 
 }  // namespace gymrpc::sweep
 
-#endif  // GYMRPC_RL_SWEEP_PARALLEL_RUNS_H_
+#endif  // GYMRPC_RL_SWEEP_SCHEDULER_H_

@@ -3,8 +3,8 @@
 // run early), checkpoints and resuming from one, reconnecting environments that were lost, and
 // the final evaluation of the kept policy. The loops only step environments and show the agent
 // its experience.
-#ifndef GYMRPC_RL_TRAIN_TRAINING_RUN_H_
-#define GYMRPC_RL_TRAIN_TRAINING_RUN_H_
+#ifndef GYMRPC_RL_TRAIN_TRAINING_BOOKKEEPING_H_
+#define GYMRPC_RL_TRAIN_TRAINING_BOOKKEEPING_H_
 
 #include <chrono>
 #include <cstdint>
@@ -96,4 +96,4 @@ class TrainingRun {
 
 }  // namespace gymrpc::train
 
-#endif  // GYMRPC_RL_TRAIN_TRAINING_RUN_H_
+#endif  // GYMRPC_RL_TRAIN_TRAINING_BOOKKEEPING_H_

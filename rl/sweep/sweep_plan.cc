@@ -1,4 +1,4 @@
-#include "rl/sweep/run_plan.h"
+#include "rl/sweep/sweep_plan.h"
 
 #include <cctype>
 #include <set>

@@ -2,8 +2,8 @@
 // it runs ("epsilon_decay=0.001,learning_rate_decay=0.0001,seed=0"): the name is its directory
 // under DIR/runs/ and its key in DIR/runs.csv, so it stays the same when the grid grows or
 // shrinks around it, and a resumed sweep finds it again.
-#ifndef GYMRPC_RL_SWEEP_RUN_PLAN_H_
-#define GYMRPC_RL_SWEEP_RUN_PLAN_H_
+#ifndef GYMRPC_RL_SWEEP_SWEEP_PLAN_H_
+#define GYMRPC_RL_SWEEP_SWEEP_PLAN_H_
 
 #include <cstdint>
 #include <string>
@@ -31,4 +31,4 @@ absl::StatusOr<std::vector<PlannedRun>> PlanRuns(const Grid& grid, int64_t seeds
 
 }  // namespace gymrpc::sweep
 
-#endif  // GYMRPC_RL_SWEEP_RUN_PLAN_H_
+#endif  // GYMRPC_RL_SWEEP_SWEEP_PLAN_H_

@@ -1,4 +1,4 @@
-#include "rl/train/run_settings.h"
+#include "rl/train/training_settings.h"
 
 #include <chrono>
 #include <cmath>

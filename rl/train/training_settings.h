@@ -4,8 +4,8 @@
 // non-tool flag), and the loop's budget, evaluations, seed and checkpoints (--steps,
 // --episodes, --eval_every, --eval_episodes, --stop_at_eval_return, --seed,
 // --checkpoint_every).
-#ifndef GYMRPC_RL_TRAIN_RUN_SETTINGS_H_
-#define GYMRPC_RL_TRAIN_RUN_SETTINGS_H_
+#ifndef GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
+#define GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
 
 #include <map>
 #include <set>
@@ -42,4 +42,4 @@ absl::StatusOr<RunSettings> RunSettingsFromFlags(const CommandLine& flags);
 
 }  // namespace gymrpc::train
 
-#endif  // GYMRPC_RL_TRAIN_RUN_SETTINGS_H_
+#endif  // GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_

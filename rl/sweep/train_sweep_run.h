@@ -2,8 +2,8 @@
 // directory, trained on one server (train::TrainOneRun, as gymrpc-train trains), its final
 // evaluation written episode by episode, and what became of it as a RunRecord. A run always
 // resumes: from the checkpoint an interrupted attempt left in its directory, or from the start.
-#ifndef GYMRPC_RL_SWEEP_SWEEP_RUN_H_
-#define GYMRPC_RL_SWEEP_SWEEP_RUN_H_
+#ifndef GYMRPC_RL_SWEEP_TRAIN_SWEEP_RUN_H_
+#define GYMRPC_RL_SWEEP_TRAIN_SWEEP_RUN_H_
 
 #include <grpcpp/grpcpp.h>
 
@@ -13,9 +13,9 @@
 
 #include "absl/status/status.h"
 #include "rl/sweep/grid.h"
-#include "rl/sweep/run_plan.h"
-#include "rl/sweep/runs_file.h"
-#include "rl/train/run_settings.h"
+#include "rl/sweep/runs_csv.h"
+#include "rl/sweep/sweep_plan.h"
+#include "rl/train/training_settings.h"
 
 namespace gymrpc::sweep {
 
@@ -33,4 +33,4 @@ RunRecord TrainSweepRun(const std::shared_ptr<grpc::Channel>& channel, const std
 
 }  // namespace gymrpc::sweep
 
-#endif  // GYMRPC_RL_SWEEP_SWEEP_RUN_H_
+#endif  // GYMRPC_RL_SWEEP_TRAIN_SWEEP_RUN_H_

@@ -1,4 +1,4 @@
-#include "rl/sweep/parallel_runs.h"
+#include "rl/sweep/scheduler.h"
 
 #include <algorithm>
 #include <atomic>

@@ -1,4 +1,4 @@
-#include "rl/train/training_run.h"
+#include "rl/train/training_bookkeeping.h"
 
 #include <filesystem>
 #include <map>

@@ -1,8 +1,8 @@
 // What a training run trains with, made from its RunSettings: the pair of environments (one to
 // train on, one to evaluate on, so that evaluating never disturbs the training episode), the
 // configured agent, and the whole of one run on one server (gymrpc-sweep's runs).
-#ifndef GYMRPC_RL_TRAIN_RUN_TRAINING_H_
-#define GYMRPC_RL_TRAIN_RUN_TRAINING_H_
+#ifndef GYMRPC_RL_TRAIN_TRAINING_SETUP_H_
+#define GYMRPC_RL_TRAIN_TRAINING_SETUP_H_
 
 #include <grpcpp/grpcpp.h>
 
@@ -15,7 +15,7 @@
 #include "common/space.h"
 #include "rl/agents/agent.h"
 #include "rl/train/loop.h"
-#include "rl/train/run_settings.h"
+#include "rl/train/training_settings.h"
 
 namespace gymrpc::train {
 
@@ -42,4 +42,4 @@ absl::StatusOr<TrainingResult> TrainOneRun(const std::shared_ptr<grpc::Channel>&
 
 }  // namespace gymrpc::train
 
-#endif  // GYMRPC_RL_TRAIN_RUN_TRAINING_H_
+#endif  // GYMRPC_RL_TRAIN_TRAINING_SETUP_H_

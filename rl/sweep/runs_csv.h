@@ -10,8 +10,8 @@
 // and best_eval_step (the best periodic evaluation; empty without one), episodes, steps,
 // reconnects, wall_seconds (this attempt's, from making the environments to the row),
 // server, finished_at (UTC, ISO 8601) and message (a failed run's error).
-#ifndef GYMRPC_RL_SWEEP_RUNS_FILE_H_
-#define GYMRPC_RL_SWEEP_RUNS_FILE_H_
+#ifndef GYMRPC_RL_SWEEP_RUNS_CSV_H_
+#define GYMRPC_RL_SWEEP_RUNS_CSV_H_
 
 #include <cstdint>
 #include <fstream>
@@ -85,4 +85,4 @@ std::string UtcTimestamp();
 
 }  // namespace gymrpc::sweep
 
-#endif  // GYMRPC_RL_SWEEP_RUNS_FILE_H_
+#endif  // GYMRPC_RL_SWEEP_RUNS_CSV_H_

@@ -1,10 +1,10 @@
-#include "rl/sweep/sweep_run.h"
+#include "rl/sweep/train_sweep_run.h"
 
 #include <chrono>
 #include <filesystem>
 
 #include "rl/sweep/evaluation_file.h"
-#include "rl/train/run_training.h"
+#include "rl/train/training_setup.h"
 
 namespace gymrpc::sweep {
 

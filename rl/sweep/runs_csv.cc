@@ -1,4 +1,4 @@
-#include "rl/sweep/runs_file.h"
+#include "rl/sweep/runs_csv.h"
 
 #include <cerrno>
 #include <chrono>
