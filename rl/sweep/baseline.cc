@@ -12,14 +12,15 @@ namespace {
 
 absl::StatusOr<Baseline> Evaluate(const std::string& name,
                                   const std::shared_ptr<grpc::Channel>& channel,
-                                  const train::RunSettings& settings) {
+                                  const train::TrainingSettings& settings) {
   Struct kwargs = settings.env_kwargs;
   if (name == "pid") kwargs["mode"] = "pid";
   ASSIGN_OR_RETURN(
       std::unique_ptr<client::RemoteEnv> env,
       client::RemoteEnv::Make(channel, settings.env_id, kwargs, settings.make_options));
-  ASSIGN_OR_RETURN(std::unique_ptr<agents::Agent> agent,
-                   train::MakeRunAgent(settings, env->observation_space(), env->action_space()));
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<agents::Agent> agent,
+      train::MakeTrainingAgent(settings, env->observation_space(), env->action_space()));
   if (name != "pid") RETURN_IF_ERROR(agent->Load(name));
   Baseline baseline{.name = name, .evaluation = {}, .max_return = 0.0};
   ASSIGN_OR_RETURN(baseline.evaluation, train::Evaluate(*env, *agent, settings.loop.eval_episodes,
@@ -32,7 +33,7 @@ absl::StatusOr<Baseline> Evaluate(const std::string& name,
 
 absl::StatusOr<Baseline> EvaluateBaseline(const std::string& name,
                                           const std::shared_ptr<grpc::Channel>& channel,
-                                          const train::RunSettings& settings) {
+                                          const train::TrainingSettings& settings) {
   absl::StatusOr<Baseline> baseline = Evaluate(name, channel, settings);
   if (!baseline.ok()) {
     return absl::Status(baseline.status().code(),

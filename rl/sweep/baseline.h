@@ -30,7 +30,7 @@ struct Baseline {
 // agent's Load's for a policy it cannot read.
 absl::StatusOr<Baseline> EvaluateBaseline(const std::string& name,
                                           const std::shared_ptr<grpc::Channel>& channel,
-                                          const train::RunSettings& settings);
+                                          const train::TrainingSettings& settings);
 
 }  // namespace gymrpc::sweep
 

@@ -9,7 +9,7 @@
 
 namespace gymrpc::sweep {
 
-absl::StatusOr<int64_t> CheckHyperparameters(const train::RunSettings& sweep, const Grid& grid,
+absl::StatusOr<int64_t> CheckHyperparameters(const train::TrainingSettings& sweep, const Grid& grid,
                                              const std::set<std::string>& fixed,
                                              const Space& observation_space,
                                              const Space& action_space) {
@@ -17,14 +17,14 @@ absl::StatusOr<int64_t> CheckHyperparameters(const train::RunSettings& sweep, co
   std::optional<int64_t> first_valid;
   absl::Status first_error;
   for (int64_t c = 0; c < grid.size(); ++c) {
-    train::RunSettings settings = sweep;
+    train::TrainingSettings settings = sweep;
     const std::vector<std::string> values = grid.Combination(c);
     for (size_t i = 0; i < values.size(); ++i) {
       settings.hyperparameters[grid.axes()[i].name] = values[i];
     }
     std::map<std::string, std::string> used;
     absl::StatusOr<std::unique_ptr<agents::Agent>> agent =
-        train::MakeRunAgent(settings, observation_space, action_space, &used);
+        train::MakeTrainingAgent(settings, observation_space, action_space, &used);
     if (agent.status().code() == absl::StatusCode::kNotFound) return agent.status();
     for (const auto& [name, value] : used) read.insert(name);
     if (agent.ok() && !first_valid) first_valid = c;

@@ -21,7 +21,7 @@ namespace gymrpc::sweep {
 // `fixed` are the hyperparameter flags given beside the grid. Returns the first
 // combination whose agent could be made. InvalidArgument for an unknown name, or when no
 // combination makes an agent (with the first combination's error); NotFound for an unknown agent.
-absl::StatusOr<int64_t> CheckHyperparameters(const train::RunSettings& sweep, const Grid& grid,
+absl::StatusOr<int64_t> CheckHyperparameters(const train::TrainingSettings& sweep, const Grid& grid,
                                              const std::set<std::string>& fixed,
                                              const Space& observation_space,
                                              const Space& action_space);

@@ -97,7 +97,7 @@ std::optional<RunRecord> FinishedRun(const std::vector<std::string>& fields, siz
 
 }  // namespace
 
-std::vector<std::string> RunsFile::Columns(const std::vector<std::string>& axis_names) {
+std::vector<std::string> RunsCsv::Columns(const std::vector<std::string>& axis_names) {
   std::vector<std::string> columns = {"run"};
   columns.insert(columns.end(), axis_names.begin(), axis_names.end());
   columns.push_back("seed");
@@ -105,9 +105,9 @@ std::vector<std::string> RunsFile::Columns(const std::vector<std::string>& axis_
   return columns;
 }
 
-absl::StatusOr<std::unique_ptr<RunsFile>> RunsFile::Open(
-    const std::string& path, const std::vector<std::string>& axis_names) {
-  std::unique_ptr<RunsFile> file(new RunsFile(path, axis_names.size()));
+absl::StatusOr<std::unique_ptr<RunsCsv>> RunsCsv::Open(const std::string& path,
+                                                       const std::vector<std::string>& axis_names) {
+  std::unique_ptr<RunsCsv> file(new RunsCsv(path, axis_names.size()));
   const std::string header = JoinCsvFields(Columns(axis_names));
   std::string kept = header + "\n";
   if (absl::StatusOr<std::string> text = ReadWholeFile(path); text.ok()) {
@@ -147,7 +147,7 @@ absl::StatusOr<std::unique_ptr<RunsFile>> RunsFile::Open(
   return file;
 }
 
-absl::Status RunsFile::Append(const RunRecord& record) {
+absl::Status RunsCsv::Append(const RunRecord& record) {
   const std::string line = JoinCsvFields(Fields(record)) + "\n";
   std::lock_guard<std::mutex> lock(mu_);
   out_ << line;

@@ -1,4 +1,4 @@
-// RunsFile: DIR/runs.csv, one row per run of a sweep, and what lets an interrupted sweep resume.
+// RunsCsv: DIR/runs.csv, one row per run of a sweep, and what lets an interrupted sweep resume.
 // A row is written (and flushed) when its run ends, after the run's own files, so a row means
 // the run's directory is complete. Reopening the file keeps the finished runs' rows as they were
 // and drops the failed runs' rows (those runs are tried again) and a last line that a killed
@@ -49,13 +49,13 @@ struct RunRecord {
   std::string message;
 };
 
-class RunsFile {
+class RunsCsv {
  public:
   // Opens (or creates) `path` for a sweep over these hyperparameters. FailedPrecondition when
   // the file's header is not this sweep's (it swept other hyperparameters); WriteFileAtomically's
   // errors when it cannot be rewritten, Unavailable when it cannot then be appended to.
-  static absl::StatusOr<std::unique_ptr<RunsFile>> Open(const std::string& path,
-                                                        const std::vector<std::string>& axis_names);
+  static absl::StatusOr<std::unique_ptr<RunsCsv>> Open(const std::string& path,
+                                                       const std::vector<std::string>& axis_names);
 
   static std::vector<std::string> Columns(const std::vector<std::string>& axis_names);
 
@@ -69,7 +69,7 @@ class RunsFile {
   absl::Status Append(const RunRecord& record);
 
  private:
-  RunsFile(std::string path, size_t num_axes) : path_(std::move(path)), num_axes_(num_axes) {}
+  RunsCsv(std::string path, size_t num_axes) : path_(std::move(path)), num_axes_(num_axes) {}
 
   std::string path_;
   size_t num_axes_;

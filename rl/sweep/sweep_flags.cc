@@ -46,7 +46,7 @@ namespace {
 
 train::FlagNames ToolFlags() {
   train::FlagNames names;
-  names.tool = train::RunFlagNames();
+  names.tool = train::TrainingFlagNames();
   names.tool.merge(train::ConnectionFlagNames());
   names.tool.insert({"grid", "seeds", "parallel", "baseline", "out", "plot", "python",
                      "plot_script", "progress", "resume"});
@@ -56,7 +56,7 @@ train::FlagNames ToolFlags() {
 }
 
 std::vector<std::string> SettingsLines(const train::CommandLine& flags, const Grid& grid,
-                                       const train::RunSettings& settings) {
+                                       const train::TrainingSettings& settings) {
   std::vector<std::string> lines;
   for (const char* name : {"env", "env_kwargs", "max_episode_steps", "agent", "steps", "episodes",
                            "eval_every", "eval_episodes", "stop_at_eval_return"}) {
@@ -79,7 +79,7 @@ absl::StatusOr<SweepFlags> ParseSweepFlags(int argc, char** argv, const std::str
                                            const std::string& default_plot_script) {
   ASSIGN_OR_RETURN(const train::CommandLine flags,
                    train::CommandLine::Parse(argc, argv, ToolFlags()));
-  ASSIGN_OR_RETURN(train::RunSettings settings, train::RunSettingsFromFlags(flags));
+  ASSIGN_OR_RETURN(train::TrainingSettings settings, train::TrainingSettingsFromFlags(flags));
   if (settings.loop.max_steps == 0 && settings.loop.max_episodes == 0) {
     return absl::InvalidArgumentError("give each run a budget: --steps=N or --episodes=N");
   }

@@ -1,5 +1,6 @@
 // SweepFlags: gymrpc-sweep's command line: the run settings it shares with gymrpc-train
-// (train/run_settings.h, train/connection_flags.h), the grid, seeds and runs, and its own flags.
+// (train/training_settings.h, train/connection_flags.h), the grid, seeds and runs, and its own
+// flags.
 #ifndef GYMRPC_RL_SWEEP_SWEEP_FLAGS_H_
 #define GYMRPC_RL_SWEEP_SWEEP_FLAGS_H_
 
@@ -21,7 +22,7 @@ extern const char kSweepUsage[];
 
 struct SweepFlags {
   // What every run shares; a run adds its grid values, seed and directory (SettingsOfRun).
-  train::RunSettings settings;
+  train::TrainingSettings settings;
   std::string env_kwargs;  // As --env_kwargs gave them, for the summary.
   Grid grid;
   int64_t seeds = 1;

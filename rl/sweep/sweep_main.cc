@@ -8,7 +8,7 @@
 //                --grid=learning_rate_decay=log:1e-4:1e-2:5 --episodes=100 --baseline=pid
 //                --out=DIR
 //
-// Writes DIR/runs.csv (runs_file.h), DIR/runs/<run>/ (gymrpc-train's files and final_eval.csv),
+// Writes DIR/runs.csv (runs_csv.h), DIR/runs/<run>/ (gymrpc-train's files and final_eval.csv),
 // DIR/combinations.csv and DIR/baseline.csv (combinations.h), the heatmaps
 // (scripts/plot_sweep.py: DIR/heatmap_*.png with their numbers in DIR/heatmap_*.csv) and
 // DIR/summary.md. The same command again resumes: finished runs are kept, failed ones and those
@@ -59,7 +59,7 @@ using Channels = std::vector<std::shared_ptr<grpc::Channel>>;
 // combination (it plays the PID's ignored actions, or holds the policy).
 absl::StatusOr<std::optional<Baseline>> CheckBeforeAnyRun(const SweepFlags& sweep,
                                                           const Channels& channels) {
-  const train::RunSettings& settings = sweep.settings;
+  const train::TrainingSettings& settings = sweep.settings;
   ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteEnv> probe,
                    client::RemoteEnv::Make(channels[0], settings.env_id, settings.env_kwargs,
                                            settings.make_options));
@@ -90,9 +90,9 @@ std::string RunLine(int64_t number, int64_t total, const RunRecord& record) {
                             record.steps, record.wall_seconds));
 }
 
-// Trains the runs of `pending`, recording each in `runs_file` and `records` as it ends.
+// Trains the runs of `pending`, recording each in `runs_csv` and `records` as it ends.
 absl::Status RunPending(const SweepFlags& sweep, const Channels& channels,
-                        const SweepDirectory& directory, RunsFile& runs_file,
+                        const SweepDirectory& directory, RunsCsv& runs_csv,
                         const std::vector<const PlannedRun*>& pending,
                         std::map<std::string, RunRecord>& records) {
   const auto total = static_cast<int64_t>(pending.size());
@@ -112,7 +112,7 @@ absl::Status RunPending(const SweepFlags& sweep, const Channels& channels,
               progress.Log(absl::StrCat("gymrpc-sweep: ", run.name, ": ", failure.ToString(),
                                         "; making the environment again"));
             });
-        const absl::Status appended = runs_file.Append(record);
+        const absl::Status appended = runs_csv.Append(record);
         std::lock_guard<std::mutex> lock(mu);
         if (!appended.ok() && append_error.ok()) append_error = appended;
         records[run.name] = record;
@@ -177,7 +177,7 @@ std::vector<std::string> Heatmaps(const std::string& dir) {
 
 SweepReport MakeReport(const SweepFlags& sweep, std::vector<CombinationFigures> combinations,
                        const std::map<std::string, RunRecord>& records) {
-  const train::RunSettings& settings = sweep.settings;
+  const train::TrainingSettings& settings = sweep.settings;
   SweepReport report;
   report.env_id = settings.env_id;
   report.env_kwargs = sweep.env_kwargs;
@@ -223,13 +223,13 @@ absl::StatusOr<int> Run(int argc, char** argv) {
                    SweepDirectory::Open(sweep.out, sweep.settings_lines));
   std::vector<std::string> axis_names;
   for (const GridAxis& axis : sweep.grid.axes()) axis_names.push_back(axis.name);
-  ASSIGN_OR_RETURN(std::unique_ptr<RunsFile> runs_file,
-                   RunsFile::Open(directory->Path("runs.csv"), axis_names));
+  ASSIGN_OR_RETURN(std::unique_ptr<RunsCsv> runs_csv,
+                   RunsCsv::Open(directory->Path("runs.csv"), axis_names));
   std::map<std::string, RunRecord> records;
   std::vector<const PlannedRun*> pending;
   for (const PlannedRun& run : sweep.runs) {
-    auto it = runs_file->finished().find(run.name);
-    if (it != runs_file->finished().end()) {
+    auto it = runs_csv->finished().find(run.name);
+    if (it != runs_csv->finished().end()) {
       records[run.name] = it->second;
     } else {
       pending.push_back(&run);
@@ -239,14 +239,14 @@ absl::StatusOr<int> Run(int argc, char** argv) {
   std::cerr << "gymrpc-sweep: " << sweep.runs.size() << " runs (" << sweep.grid.size()
             << " combinations x " << sweep.seeds << (sweep.seeds == 1 ? " seed); " : " seeds); ")
             << already_finished << " already finished in " << sweep.out;
-  if (runs_file->dropped_failed() > 0) {
-    std::cerr << ", " << runs_file->dropped_failed() << " failed before and run again";
+  if (runs_csv->dropped_failed() > 0) {
+    std::cerr << ", " << runs_csv->dropped_failed() << " failed before and run again";
   }
   std::cerr << "; " << pending.size() << " to run on " << sweep.servers.size()
             << (sweep.servers.size() > 1 ? " servers, " : " server, ")
             << std::min<size_t>(static_cast<size_t>(sweep.parallel), pending.size())
             << " at a time\n";
-  RETURN_IF_ERROR(RunPending(sweep, channels, *directory, *runs_file, pending, records));
+  RETURN_IF_ERROR(RunPending(sweep, channels, *directory, *runs_csv, pending, records));
 
   std::vector<CombinationFigures> combinations =
       FiguresOfCombinations(sweep.grid, sweep.runs, records);

@@ -1,7 +1,7 @@
-// The runs of a sweep: every combination of the grid times every seed. A run is named after what
-// it runs ("epsilon_decay=0.001,learning_rate_decay=0.0001,seed=0"): the name is its directory
-// under DIR/runs/ and its key in DIR/runs.csv, so it stays the same when the grid grows or
-// shrinks around it, and a resumed sweep finds it again.
+// PlanRuns: the plan of a sweep, its runs: every combination of the grid times every seed. A run is
+// named after what it runs ("epsilon_decay=0.001,learning_rate_decay=0.0001,seed=0"): the name is
+// its directory under DIR/runs/ and its key in DIR/runs.csv, so it stays the same when the grid
+// grows or shrinks around it, and a resumed sweep finds it again.
 #ifndef GYMRPC_RL_SWEEP_SWEEP_PLAN_H_
 #define GYMRPC_RL_SWEEP_SWEEP_PLAN_H_
 

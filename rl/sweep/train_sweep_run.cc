@@ -8,9 +8,9 @@
 
 namespace gymrpc::sweep {
 
-train::RunSettings SettingsOfRun(const train::RunSettings& sweep, const Grid& grid,
-                                 const PlannedRun& run, const std::string& run_dir) {
-  train::RunSettings settings = sweep;
+train::TrainingSettings SettingsOfRun(const train::TrainingSettings& sweep, const Grid& grid,
+                                      const PlannedRun& run, const std::string& run_dir) {
+  train::TrainingSettings settings = sweep;
   for (size_t i = 0; i < grid.axes().size(); ++i) {
     settings.hyperparameters[grid.axes()[i].name] = run.values[i];
   }
@@ -22,12 +22,12 @@ train::RunSettings SettingsOfRun(const train::RunSettings& sweep, const Grid& gr
 }
 
 RunRecord TrainSweepRun(const std::shared_ptr<grpc::Channel>& channel, const std::string& server,
-                        train::RunSettings settings, const PlannedRun& run,
+                        train::TrainingSettings settings, const PlannedRun& run,
                         const std::function<void(const absl::Status&)>& on_reconnect) {
   const auto start = std::chrono::steady_clock::now();
   settings.loop.on_reconnect = on_reconnect;
   RunRecord record{.run = run.name, .values = run.values, .seed = run.seed, .server = server};
-  absl::StatusOr<train::TrainingResult> result = train::TrainOneRun(channel, settings);
+  absl::StatusOr<train::TrainingResult> result = train::TrainOnServer(channel, settings);
   absl::Status written = result.status();
   if (result.ok()) {
     const train::Evaluation& evaluation = result->final_evaluation;

@@ -45,15 +45,16 @@ absl::StatusOr<Evaluation> Evaluate(client::Env& env, agents::Agent& agent, int 
 
 absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, agents::Agent& agent,
                                      const LoopOptions& options) {
-  ASSIGN_OR_RETURN(std::unique_ptr<TrainingRun> run, TrainingRun::Start(eval_env, agent, options));
+  ASSIGN_OR_RETURN(std::unique_ptr<TrainingBookkeeping> training,
+                   TrainingBookkeeping::Start(eval_env, agent, options));
   const auto reconnect = [&env] { return env.Reconnect(); };
   // Seeded when the environment is new: at the start, and after it was made again.
-  std::optional<uint64_t> seed = options.seed + run->steps();
-  while (run->BudgetLeft()) {
+  std::optional<uint64_t> seed = options.seed + training->steps();
+  while (training->BudgetLeft()) {
     absl::StatusOr<ResetResult> reset = env.Reset(seed, {});
     if (!reset.ok()) {
-      RETURN_IF_ERROR(run->ReconnectAfter(reset.status(), reconnect));
-      seed = options.seed + run->steps();
+      RETURN_IF_ERROR(training->ReconnectAfter(reset.status(), reconnect));
+      seed = options.seed + training->steps();
       continue;
     }
     seed.reset();
@@ -66,8 +67,8 @@ absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, ag
       Tensor action = agent.Act(observation, /*explore=*/true);
       absl::StatusOr<StepResult> step = env.Step(action);
       if (!step.ok()) {
-        run->DropEpisode();
-        RETURN_IF_ERROR(run->ReconnectAfter(step.status(), reconnect));
+        training->DropEpisode();
+        RETURN_IF_ERROR(training->ReconnectAfter(step.status(), reconnect));
         lost = true;
         break;
       }
@@ -78,17 +79,17 @@ absl::StatusOr<TrainingResult> Train(client::Env& env, client::Env& eval_env, ag
       agent.Observe({std::move(observation), std::move(action), step->reward, step->observation,
                      step->terminated, step->truncated});
       observation = std::move(step->observation);
-      RETURN_IF_ERROR(run->CountStep());
+      RETURN_IF_ERROR(training->CountStep());
       // A step budget may end the run mid-episode; the episode is logged as cut short.
-      if (run->MustStopNow()) done = true;
+      if (training->MustStopNow()) done = true;
     }
     if (lost) {
-      seed = options.seed + run->steps();
+      seed = options.seed + training->steps();
       continue;
     }
-    RETURN_IF_ERROR(run->EndEpisode(episode_return, length, terminated));
+    RETURN_IF_ERROR(training->EndEpisode(episode_return, length, terminated));
   }
-  return run->Finish();
+  return training->Finish();
 }
 
 }  // namespace gymrpc::train

@@ -75,7 +75,7 @@ constexpr char kUsage[] =
 // The tool's own flags; the rest are the agent's.
 FlagNames ToolFlags() {
   FlagNames names;
-  names.tool = RunFlagNames();
+  names.tool = TrainingFlagNames();
   names.tool.merge(ConnectionFlagNames());
   names.tool.insert({"out", "load", "progress", "num_envs", "resume", "tensorboard"});
   names.switches = {"resume", "tuned", "tensorboard"};
@@ -89,7 +89,7 @@ std::string EvalLine(const Evaluation& evaluation) {
 
 absl::Status Run(int argc, char** argv) {
   ASSIGN_OR_RETURN(const CommandLine flags, CommandLine::Parse(argc, argv, ToolFlags()));
-  ASSIGN_OR_RETURN(const RunSettings settings, RunSettingsFromFlags(flags));
+  ASSIGN_OR_RETURN(const TrainingSettings settings, TrainingSettingsFromFlags(flags));
   const std::string& env_id = settings.env_id;
   const std::string& agent_name = settings.agent;
   const std::string load = flags.Get("load");
@@ -122,8 +122,9 @@ absl::Status Run(int argc, char** argv) {
   std::unique_ptr<client::RemoteEnv>& eval_env = pair.eval;
 
   std::map<std::string, std::string> used;
-  ASSIGN_OR_RETURN(std::unique_ptr<agents::Agent> agent,
-                   MakeRunAgent(settings, env->observation_space(), env->action_space(), &used));
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<agents::Agent> agent,
+      MakeTrainingAgent(settings, env->observation_space(), env->action_space(), &used));
   std::cerr << "gymrpc-train: " << agent_name << " on " << env_id << " ("
             << env->observation_space().ToString() << " -> " << env->action_space().ToString()
             << "), hyperparameters: ";

@@ -24,10 +24,11 @@ int64_t NextMultiple(int64_t done, int64_t every) {
 
 }  // namespace
 
-// A directory for the run's files: the user's, or a temporary one removed at the end.
-class TrainingRun::RunDirectory {
+// The directory of the training's files: LoopOptions::out_dir, or a temporary one removed at
+// the end.
+class TrainingBookkeeping::OutDirectory {
  public:
-  explicit RunDirectory(const std::string& out_dir) {
+  explicit OutDirectory(const std::string& out_dir) {
     if (!out_dir.empty()) {
       path_ = out_dir;
       return;
@@ -37,7 +38,7 @@ class TrainingRun::RunDirectory {
     std::filesystem::create_directories(path_);
     temporary_ = true;
   }
-  ~RunDirectory() {
+  ~OutDirectory() {
     std::error_code ignored;
     if (temporary_) std::filesystem::remove_all(path_, ignored);
   }
@@ -50,9 +51,8 @@ class TrainingRun::RunDirectory {
   bool temporary_ = false;
 };
 
-absl::StatusOr<std::unique_ptr<TrainingRun>> TrainingRun::Start(client::Env& eval_env,
-                                                                agents::Agent& agent,
-                                                                const LoopOptions& options) {
+absl::StatusOr<std::unique_ptr<TrainingBookkeeping>> TrainingBookkeeping::Start(
+    client::Env& eval_env, agents::Agent& agent, const LoopOptions& options) {
   if (options.max_steps <= 0 && options.max_episodes <= 0) {
     return absl::InvalidArgumentError("give a budget: a number of steps or of episodes");
   }
@@ -68,38 +68,39 @@ absl::StatusOr<std::unique_ptr<TrainingRun>> TrainingRun::Start(client::Env& eva
       return read.status();
     }
   }
-  std::unique_ptr<TrainingRun> run(
-      new TrainingRun(eval_env, agent, options, std::make_unique<RunDirectory>(options.out_dir)));
-  if (checkpoint) RETURN_IF_ERROR(run->ResumeFrom(*checkpoint));
-  for (const auto& [name, value] : agent.Metrics()) run->metric_names_.push_back(name);
-  if (!run->directory_->temporary()) {
+  std::unique_ptr<TrainingBookkeeping> training(new TrainingBookkeeping(
+      eval_env, agent, options, std::make_unique<OutDirectory>(options.out_dir)));
+  if (checkpoint) RETURN_IF_ERROR(training->ResumeFrom(*checkpoint));
+  for (const auto& [name, value] : agent.Metrics()) training->metric_names_.push_back(name);
+  if (!training->directory_->temporary()) {
     std::vector<std::string> episode_columns = {"episode", "total_steps", "length",
                                                 "return",  "terminated",  "wall_seconds"};
-    episode_columns.insert(episode_columns.end(), run->metric_names_.begin(),
-                           run->metric_names_.end());
+    episode_columns.insert(episode_columns.end(), training->metric_names_.begin(),
+                           training->metric_names_.end());
     std::vector<std::string> eval_columns = {"total_steps", "episode",     "mean_return",
                                              "std_return",  "mean_length", "best"};
-    const std::string episodes_path = run->directory_->File("episodes.csv");
-    const std::string eval_path = run->directory_->File("eval.csv");
+    const std::string episodes_path = training->directory_->File("episodes.csv");
+    const std::string eval_path = training->directory_->File("eval.csv");
     if (checkpoint) {
-      ASSIGN_OR_RETURN(run->episodes_csv_,
+      ASSIGN_OR_RETURN(training->episodes_csv_,
                        CsvWriter::Continue(episodes_path, episode_columns, checkpoint->episodes));
-      ASSIGN_OR_RETURN(run->eval_csv_,
+      ASSIGN_OR_RETURN(training->eval_csv_,
                        CsvWriter::Continue(eval_path, eval_columns, checkpoint->evaluations));
     } else {
-      ASSIGN_OR_RETURN(run->episodes_csv_, CsvWriter::Open(episodes_path, episode_columns));
-      ASSIGN_OR_RETURN(run->eval_csv_, CsvWriter::Open(eval_path, eval_columns));
+      ASSIGN_OR_RETURN(training->episodes_csv_, CsvWriter::Open(episodes_path, episode_columns));
+      ASSIGN_OR_RETURN(training->eval_csv_, CsvWriter::Open(eval_path, eval_columns));
     }
     if (options.tensorboard) {
-      ASSIGN_OR_RETURN(run->events_,
-                       tensorboard::EventWriter::Open(run->directory_->File("tensorboard")));
+      ASSIGN_OR_RETURN(training->events_,
+                       tensorboard::EventWriter::Open(training->directory_->File("tensorboard")));
     }
   }
-  return run;
+  return training;
 }
 
-TrainingRun::TrainingRun(client::Env& eval_env, agents::Agent& agent, const LoopOptions& options,
-                         std::unique_ptr<RunDirectory> directory)
+TrainingBookkeeping::TrainingBookkeeping(client::Env& eval_env, agents::Agent& agent,
+                                         const LoopOptions& options,
+                                         std::unique_ptr<OutDirectory> directory)
     : eval_env_(eval_env),
       agent_(agent),
       options_(options),
@@ -109,9 +110,9 @@ TrainingRun::TrainingRun(client::Env& eval_env, agents::Agent& agent, const Loop
       next_eval_step_(options.eval_every_steps),
       next_checkpoint_step_(options.checkpoint_every_steps) {}
 
-TrainingRun::~TrainingRun() = default;
+TrainingBookkeeping::~TrainingBookkeeping() = default;
 
-absl::Status TrainingRun::ResumeFrom(const Checkpoint& checkpoint) {
+absl::Status TrainingBookkeeping::ResumeFrom(const Checkpoint& checkpoint) {
   if (absl::Status loaded = agent_.Load(directory_->File(checkpoint.policy_file)); !loaded.ok()) {
     return absl::Status(loaded.code(), absl::StrCat("resuming from the checkpoint in ",
                                                     directory_->path(), ": ", loaded.message()));
@@ -136,17 +137,17 @@ absl::Status TrainingRun::ResumeFrom(const Checkpoint& checkpoint) {
   return absl::OkStatus();
 }
 
-bool TrainingRun::BudgetLeft() const {
+bool TrainingBookkeeping::BudgetLeft() const {
   return !result_.stopped_early &&
          (options_.max_steps <= 0 || result_.steps < options_.max_steps) &&
          (options_.max_episodes <= 0 || result_.episodes < options_.max_episodes);
 }
 
-bool TrainingRun::MustStopNow() const {
+bool TrainingBookkeeping::MustStopNow() const {
   return result_.stopped_early || (options_.max_steps > 0 && result_.steps >= options_.max_steps);
 }
 
-absl::Status TrainingRun::CountStep() {
+absl::Status TrainingBookkeeping::CountStep() {
   ++result_.steps;
   reconnects_in_a_row_ = 0;
   if (options_.eval_every_steps > 0 && result_.steps >= next_eval_step_) {
@@ -160,7 +161,8 @@ absl::Status TrainingRun::CountStep() {
   return absl::OkStatus();
 }
 
-absl::Status TrainingRun::EndEpisode(double episode_return, int64_t length, bool terminated) {
+absl::Status TrainingBookkeeping::EndEpisode(double episode_return, int64_t length,
+                                             bool terminated) {
   agent_.EndEpisode();
   ++result_.episodes;
   result_.episode_returns.push_back(episode_return);
@@ -196,10 +198,10 @@ absl::Status TrainingRun::EndEpisode(double episode_return, int64_t length, bool
   return absl::OkStatus();
 }
 
-void TrainingRun::DropEpisode() { agent_.EndEpisode(); }
+void TrainingBookkeeping::DropEpisode() { agent_.EndEpisode(); }
 
-absl::Status TrainingRun::ReconnectAfter(const absl::Status& failure,
-                                         const std::function<absl::Status()>& reconnect) {
+absl::Status TrainingBookkeeping::ReconnectAfter(const absl::Status& failure,
+                                                 const std::function<absl::Status()>& reconnect) {
   const bool gone = failure.code() == absl::StatusCode::kUnavailable ||
                     failure.code() == absl::StatusCode::kNotFound;
   if (!gone || options_.max_reconnects_in_a_row <= 0) return failure;
@@ -221,7 +223,7 @@ absl::Status TrainingRun::ReconnectAfter(const absl::Status& failure,
   return absl::OkStatus();
 }
 
-absl::StatusOr<Evaluation> TrainingRun::EvaluateWithReconnects(uint64_t first_seed) {
+absl::StatusOr<Evaluation> TrainingBookkeeping::EvaluateWithReconnects(uint64_t first_seed) {
   while (true) {
     absl::StatusOr<Evaluation> evaluation =
         Evaluate(eval_env_, agent_, options_.eval_episodes, first_seed);
@@ -230,7 +232,7 @@ absl::StatusOr<Evaluation> TrainingRun::EvaluateWithReconnects(uint64_t first_se
   }
 }
 
-absl::Status TrainingRun::EvaluateAndKeepBest() {
+absl::Status TrainingBookkeeping::EvaluateAndKeepBest() {
   ASSIGN_OR_RETURN(Evaluation evaluation, EvaluateWithReconnects(options_.eval_seed));
   const bool best = !has_best_ || evaluation.mean_return > result_.best_eval_mean_return;
   if (best) {
@@ -258,11 +260,11 @@ absl::Status TrainingRun::EvaluateAndKeepBest() {
   return absl::OkStatus();
 }
 
-bool TrainingRun::checkpointing() const {
+bool TrainingBookkeeping::checkpointing() const {
   return !directory_->temporary() && options_.checkpoint_every_steps > 0;
 }
 
-absl::Status TrainingRun::WriteCheckpoint() {
+absl::Status TrainingBookkeeping::WriteCheckpoint() {
   if (result_.steps == checkpointed_steps_ && result_.episodes == checkpointed_episodes_ &&
       evaluations_ == checkpointed_evaluations_) {
     return absl::OkStatus();
@@ -285,7 +287,7 @@ absl::Status TrainingRun::WriteCheckpoint() {
   return absl::OkStatus();
 }
 
-absl::StatusOr<TrainingResult> TrainingRun::Finish() {
+absl::StatusOr<TrainingResult> TrainingBookkeeping::Finish() {
   RETURN_IF_ERROR(agent_.Save(directory_->File("policy")));
   if (checkpointing()) RETURN_IF_ERROR(WriteCheckpoint());
   // The kept policy is the best evaluated one; without periodic evaluations, the last one.

@@ -1,8 +1,8 @@
-// TrainingRun: the bookkeeping that Train and TrainVector share: the budget, the per-episode
-// log and progress line, the periodic evaluations that keep the best policy (and may stop the
-// run early), checkpoints and resuming from one, reconnecting environments that were lost, and
-// the final evaluation of the kept policy. The loops only step environments and show the agent
-// its experience.
+// TrainingBookkeeping: the bookkeeping of one training, which Train and TrainVector share: the
+// budget, the per-episode log and progress line, the periodic evaluations that keep the best policy
+// (and may stop the run early), checkpoints and resuming from one, reconnecting environments that
+// were lost, and the final evaluation of the kept policy. The loops only step environments and show
+// the agent its experience.
 #ifndef GYMRPC_RL_TRAIN_TRAINING_BOOKKEEPING_H_
 #define GYMRPC_RL_TRAIN_TRAINING_BOOKKEEPING_H_
 
@@ -25,14 +25,14 @@
 
 namespace gymrpc::train {
 
-class TrainingRun {
+class TrainingBookkeeping {
  public:
   // InvalidArgument without a budget, or resuming without out_dir; the logs' errors when they
   // cannot be opened; with LoopOptions::resume, the checkpoint's or the agent's Load's errors.
-  static absl::StatusOr<std::unique_ptr<TrainingRun>> Start(client::Env& eval_env,
-                                                            agents::Agent& agent,
-                                                            const LoopOptions& options);
-  ~TrainingRun();
+  static absl::StatusOr<std::unique_ptr<TrainingBookkeeping>> Start(client::Env& eval_env,
+                                                                    agents::Agent& agent,
+                                                                    const LoopOptions& options);
+  ~TrainingBookkeeping();
 
   // Neither budget is spent and no evaluation stopped the run.
   bool BudgetLeft() const;
@@ -58,9 +58,9 @@ class TrainingRun {
   absl::StatusOr<TrainingResult> Finish();
 
  private:
-  class RunDirectory;
-  TrainingRun(client::Env& eval_env, agents::Agent& agent, const LoopOptions& options,
-              std::unique_ptr<RunDirectory> directory);
+  class OutDirectory;
+  TrainingBookkeeping(client::Env& eval_env, agents::Agent& agent, const LoopOptions& options,
+                      std::unique_ptr<OutDirectory> directory);
   // Takes the agent, counts and best evaluation from `checkpoint`.
   absl::Status ResumeFrom(const Checkpoint& checkpoint);
   absl::Status EvaluateAndKeepBest();
@@ -73,7 +73,7 @@ class TrainingRun {
   client::Env& eval_env_;
   agents::Agent& agent_;
   const LoopOptions options_;
-  std::unique_ptr<RunDirectory> directory_;
+  std::unique_ptr<OutDirectory> directory_;
   std::unique_ptr<CsvWriter> episodes_csv_;
   std::unique_ptr<CsvWriter> eval_csv_;
   std::unique_ptr<tensorboard::EventWriter> events_;  // With LoopOptions::tensorboard.

@@ -13,7 +13,7 @@
 
 namespace gymrpc::train {
 
-std::set<std::string> RunFlagNames() {
+std::set<std::string> TrainingFlagNames() {
   return {"env",
           "env_kwargs",
           "max_episode_steps",
@@ -29,8 +29,8 @@ std::set<std::string> RunFlagNames() {
           "checkpoint_every"};
 }
 
-absl::StatusOr<RunSettings> RunSettingsFromFlags(const CommandLine& flags) {
-  RunSettings settings;
+absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags) {
+  TrainingSettings settings;
   settings.env_id = flags.Get("env");
   settings.agent = flags.Get("agent");
   if (settings.env_id.empty() || settings.agent.empty()) {

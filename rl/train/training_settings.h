@@ -1,5 +1,6 @@
-// RunSettings: what one training run is, read from the flags that gymrpc-train and
-// gymrpc-sweep share: the environment (--env, --env_kwargs, --max_episode_steps,
+// TrainingSettings: what gymrpc-train's flags become, the description of one training, read
+// from the flags that gymrpc-train and gymrpc-sweep share: the environment (--env, --env_kwargs,
+// --max_episode_steps,
 // --reconnect_seconds), the agent and its hyperparameters (--agent, --tuned and every
 // non-tool flag), and the loop's budget, evaluations, seed and checkpoints (--steps,
 // --episodes, --eval_every, --eval_episodes, --stop_at_eval_return, --seed,
@@ -19,7 +20,7 @@
 
 namespace gymrpc::train {
 
-struct RunSettings {
+struct TrainingSettings {
   std::string env_id;
   Struct env_kwargs;
   // The time limit override and how long a lost environment is waited for.
@@ -33,12 +34,12 @@ struct RunSettings {
 };
 
 // The names of the flags above, for FlagNames::tool (--tuned is a switch).
-std::set<std::string> RunFlagNames();
+std::set<std::string> TrainingFlagNames();
 
 // InvalidArgument, naming the flag, without --env or --agent, for a malformed value, or for
 // --stop_at_eval_return without --eval_every; NotFound for --tuned on a pair without tuned
 // settings. No budget is required here (gymrpc-train --load needs none).
-absl::StatusOr<RunSettings> RunSettingsFromFlags(const CommandLine& flags);
+absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags);
 
 }  // namespace gymrpc::train
 

@@ -11,7 +11,7 @@
 namespace gymrpc::train {
 
 absl::StatusOr<EnvPair> MakeEnvPair(const std::shared_ptr<grpc::Channel>& channel,
-                                    const RunSettings& settings) {
+                                    const TrainingSettings& settings) {
   EnvPair pair;
   ASSIGN_OR_RETURN(pair.train, client::RemoteEnv::Make(channel, settings.env_id,
                                                        settings.env_kwargs, settings.make_options));
@@ -20,8 +20,8 @@ absl::StatusOr<EnvPair> MakeEnvPair(const std::shared_ptr<grpc::Channel>& channe
   return pair;
 }
 
-absl::StatusOr<std::unique_ptr<agents::Agent>> MakeRunAgent(
-    const RunSettings& settings, const Space& observation_space, const Space& action_space,
+absl::StatusOr<std::unique_ptr<agents::Agent>> MakeTrainingAgent(
+    const TrainingSettings& settings, const Space& observation_space, const Space& action_space,
     std::map<std::string, std::string>* used) {
   agents::Hyperparameters hyperparameters(settings.hyperparameters);
   absl::StatusOr<std::unique_ptr<agents::Agent>> agent = agents::MakeAgent(
@@ -30,12 +30,12 @@ absl::StatusOr<std::unique_ptr<agents::Agent>> MakeRunAgent(
   return agent;
 }
 
-absl::StatusOr<TrainingResult> TrainOneRun(const std::shared_ptr<grpc::Channel>& channel,
-                                           const RunSettings& settings) {
+absl::StatusOr<TrainingResult> TrainOnServer(const std::shared_ptr<grpc::Channel>& channel,
+                                             const TrainingSettings& settings) {
   ASSIGN_OR_RETURN(EnvPair envs, MakeEnvPair(channel, settings));
   ASSIGN_OR_RETURN(
       std::unique_ptr<agents::Agent> agent,
-      MakeRunAgent(settings, envs.train->observation_space(), envs.train->action_space()));
+      MakeTrainingAgent(settings, envs.train->observation_space(), envs.train->action_space()));
   if (!settings.loop.out_dir.empty()) {
     std::error_code error;
     std::filesystem::create_directories(settings.loop.out_dir, error);

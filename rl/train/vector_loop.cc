@@ -36,7 +36,8 @@ absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env&
         "this agent learns from the action it chooses next (on-policy), so the steps of "
         "several copies cannot be interleaved; train it with Train on one environment");
   }
-  ASSIGN_OR_RETURN(std::unique_ptr<TrainingRun> run, TrainingRun::Start(eval_env, agent, options));
+  ASSIGN_OR_RETURN(std::unique_ptr<TrainingBookkeeping> training,
+                   TrainingBookkeeping::Start(eval_env, agent, options));
   const int n = envs.num_envs();
   const auto reconnect = [&envs] { return envs.Reconnect(); };
   std::vector<Tensor> observations(n);
@@ -45,11 +46,12 @@ absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env&
   std::vector<Tensor> actions(n);
   // The copies are new (at the start, and after they were made again): a seeded reset.
   bool fresh = true;
-  while (run->BudgetLeft()) {
+  while (training->BudgetLeft()) {
     if (fresh) {
-      absl::StatusOr<VectorResetResult> reset = envs.Reset(options.seed + run->steps(), {}, {});
+      absl::StatusOr<VectorResetResult> reset =
+          envs.Reset(options.seed + training->steps(), {}, {});
       if (!reset.ok()) {
-        RETURN_IF_ERROR(run->ReconnectAfter(reset.status(), reconnect));
+        RETURN_IF_ERROR(training->ReconnectAfter(reset.status(), reconnect));
         continue;
       }
       for (int i = 0; i < n; ++i) observations[i] = TensorRow(reset->observations, i);
@@ -63,13 +65,13 @@ absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env&
     if (!step.ok()) {
       // Every copy's episode in flight is lost with them.
       for (int i = 0; i < n; ++i) {
-        if (lengths[i] > 0) run->DropEpisode();
+        if (lengths[i] > 0) training->DropEpisode();
       }
-      RETURN_IF_ERROR(run->ReconnectAfter(step.status(), reconnect));
+      RETURN_IF_ERROR(training->ReconnectAfter(step.status(), reconnect));
       fresh = true;
       continue;
     }
-    for (int i = 0; i < n && run->BudgetLeft(); ++i) {
+    for (int i = 0; i < n && training->BudgetLeft(); ++i) {
       Tensor next = TensorRow(step->observations, i);
       const bool ended = step->terminated[i] || step->truncated[i];
       Tensor transition_next = next;
@@ -81,15 +83,15 @@ absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env&
       agent.Observe({std::move(observations[i]), std::move(actions[i]), step->rewards[i],
                      std::move(transition_next), step->terminated[i], step->truncated[i]});
       observations[i] = std::move(next);
-      RETURN_IF_ERROR(run->CountStep());
+      RETURN_IF_ERROR(training->CountStep());
       if (ended) {
-        RETURN_IF_ERROR(run->EndEpisode(returns[i], lengths[i], step->terminated[i]));
+        RETURN_IF_ERROR(training->EndEpisode(returns[i], lengths[i], step->terminated[i]));
         returns[i] = 0.0;
         lengths[i] = 0;
       }
     }
   }
-  return run->Finish();
+  return training->Finish();
 }
 
 }  // namespace gymrpc::train

@@ -67,11 +67,11 @@ RunRecord Failed(const std::string& run) {
 
 const std::vector<std::string> kAxes = {"learning_rate", "hidden"};
 
-TEST(RunsFileTest, FinishedRunsAreKeptAsTheyWereAndFailedOnesDropped) {
-  const testing::ScratchDir scratch("sweep_runs_file_keep");
+TEST(RunsCsvTest, FinishedRunsAreKeptAsTheyWereAndFailedOnesDropped) {
+  const testing::ScratchDir scratch("sweep_runs_csv_keep");
   const std::string path = scratch.Path("runs.csv");
   {
-    absl::StatusOr<std::unique_ptr<RunsFile>> file = RunsFile::Open(path, kAxes);
+    absl::StatusOr<std::unique_ptr<RunsCsv>> file = RunsCsv::Open(path, kAxes);
     ASSERT_TRUE(file.ok()) << file.status();
     EXPECT_TRUE((*file)->finished().empty());
     ASSERT_TRUE((*file)->Append(Finished("a", 2.5, 4)).ok());
@@ -83,7 +83,7 @@ TEST(RunsFileTest, FinishedRunsAreKeptAsTheyWereAndFailedOnesDropped) {
   EXPECT_THAT(testing::ReadFile(path),
               HasSubstr("run,learning_rate,hidden,seed,status,eval_mean_return,eval_max_return"));
 
-  absl::StatusOr<std::unique_ptr<RunsFile>> reopened = RunsFile::Open(path, kAxes);
+  absl::StatusOr<std::unique_ptr<RunsCsv>> reopened = RunsCsv::Open(path, kAxes);
   ASSERT_TRUE(reopened.ok()) << reopened.status();
   EXPECT_EQ((*reopened)->dropped_failed(), 1);
   EXPECT_EQ((*reopened)->dropped_broken(), 0);
@@ -103,17 +103,17 @@ TEST(RunsFileTest, FinishedRunsAreKeptAsTheyWereAndFailedOnesDropped) {
   EXPECT_THAT(testing::DataRows(path), ElementsAre(rows[0], rows[2]));
 }
 
-TEST(RunsFileTest, ALineAKillCutShortIsDropped) {
-  const testing::ScratchDir scratch("sweep_runs_file_cut");
+TEST(RunsCsvTest, ALineAKillCutShortIsDropped) {
+  const testing::ScratchDir scratch("sweep_runs_csv_cut");
   const std::string path = scratch.Path("runs.csv");
   {
-    absl::StatusOr<std::unique_ptr<RunsFile>> file = RunsFile::Open(path, kAxes);
+    absl::StatusOr<std::unique_ptr<RunsCsv>> file = RunsCsv::Open(path, kAxes);
     ASSERT_TRUE(file.ok()) << file.status();
     ASSERT_TRUE((*file)->Append(Finished("a", 1, 1)).ok());
   }
   const std::string whole = testing::ReadFile(path);
   std::ofstream(path, std::ios::app) << "\"b,half a row";
-  absl::StatusOr<std::unique_ptr<RunsFile>> reopened = RunsFile::Open(path, kAxes);
+  absl::StatusOr<std::unique_ptr<RunsCsv>> reopened = RunsCsv::Open(path, kAxes);
   ASSERT_TRUE(reopened.ok()) << reopened.status();
   EXPECT_EQ((*reopened)->dropped_broken(), 1);
   EXPECT_EQ((*reopened)->finished().size(), 1u);
@@ -122,11 +122,11 @@ TEST(RunsFileTest, ALineAKillCutShortIsDropped) {
   EXPECT_EQ(testing::DataRows(path).size(), 2u);
 }
 
-TEST(RunsFileTest, AnotherSweepsFileIsRefused) {
-  const testing::ScratchDir scratch("sweep_runs_file_other");
+TEST(RunsCsvTest, AnotherSweepsFileIsRefused) {
+  const testing::ScratchDir scratch("sweep_runs_csv_other");
   const std::string path = scratch.Path("runs.csv");
-  ASSERT_TRUE(RunsFile::Open(path, kAxes).ok());
-  absl::StatusOr<std::unique_ptr<RunsFile>> other = RunsFile::Open(path, {"discount"});
+  ASSERT_TRUE(RunsCsv::Open(path, kAxes).ok());
+  absl::StatusOr<std::unique_ptr<RunsCsv>> other = RunsCsv::Open(path, {"discount"});
   EXPECT_EQ(other.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(other.status().message()), HasSubstr("another sweep's runs"));
 }
