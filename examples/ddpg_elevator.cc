@@ -11,6 +11,7 @@
 #include "gflags/gflags.h"
 #include "rl/agents/make_agent.h"
 #include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/evaluation.h"
 #include "rl/train/loop.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");

@@ -31,10 +31,20 @@ target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)
 
 # The training loop and gymrpc-train.
-add_library(gymrpc_train train/checkpoint.cc train/command_line.cc
-                         train/connection_flags.cc train/csv_writer.cc train/kwargs_flag.cc
-                         train/loop.cc train/progress_line.cc train/training_settings.cc
-                         train/training_setup.cc train/training_bookkeeping.cc train/vector_loop.cc)
+add_library(gymrpc_train
+  train/checkpoint.cc
+  train/command_line.cc
+  train/connection_flags.cc
+  train/csv_writer.cc
+  train/evaluation.cc
+  train/kwargs_flag.cc
+  train/loop.cc
+  train/progress_line.cc
+  train/training_bookkeeping.cc
+  train/training_settings.cc
+  train/training_setup.cc
+  train/vector_loop.cc
+)
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
                                    absl::str_format)
 gymrpc_set_warnings(gymrpc_train)
@@ -45,11 +55,22 @@ gymrpc_set_warnings(gymrpc-train)
 
 # Hyperparameter sweeps and gymrpc-sweep, which draws its heatmaps with scripts/plot_sweep.py
 # (matplotlib: Debian's interpreter when the build found it).
-add_library(gymrpc_sweep sweep/baseline.cc sweep/combinations.cc sweep/csv_fields.cc
-                         sweep/evaluation_file.cc sweep/grid.cc sweep/hyperparameter_check.cc
-                         sweep/scheduler.cc sweep/sweep_plan.cc sweep/runs_csv.cc
-                         sweep/summary.cc sweep/sweep_directory.cc sweep/sweep_flags.cc
-                         sweep/sweep_progress.cc sweep/train_sweep_run.cc)
+add_library(gymrpc_sweep
+  sweep/baseline.cc
+  sweep/combinations.cc
+  sweep/csv_fields.cc
+  sweep/evaluation_file.cc
+  sweep/grid.cc
+  sweep/hyperparameter_check.cc
+  sweep/runs_csv.cc
+  sweep/scheduler.cc
+  sweep/summary.cc
+  sweep/sweep_directory.cc
+  sweep/sweep_flags.cc
+  sweep/sweep_plan.cc
+  sweep/sweep_progress.cc
+  sweep/train_sweep_run.cc
+)
 target_link_libraries(gymrpc_sweep PUBLIC gymrpc_train)
 gymrpc_set_warnings(gymrpc_sweep)
 

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "rl/train/loop.h"
+#include "rl/train/evaluation.h"
 #include "rl/train/training_settings.h"
 
 namespace gymrpc::sweep {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "absl/status/status.h"
-#include "rl/train/loop.h"
+#include "rl/train/evaluation.h"
 
 namespace gymrpc::sweep {
 

@@ -31,6 +31,7 @@
 #include "rl/train/checkpoint.h"
 #include "rl/train/command_line.h"
 #include "rl/train/connection_flags.h"
+#include "rl/train/evaluation.h"
 #include "rl/train/loop.h"
 #include "rl/train/training_settings.h"
 #include "rl/train/training_setup.h"

@@ -20,8 +20,10 @@
 #include "rl/tensorboard/event_writer.h"
 #include "rl/train/checkpoint.h"
 #include "rl/train/csv_writer.h"
-#include "rl/train/loop.h"
+#include "rl/train/evaluation.h"
+#include "rl/train/loop_options.h"
 #include "rl/train/progress_line.h"
+#include "rl/train/training_result.h"
 
 namespace gymrpc::train {
 

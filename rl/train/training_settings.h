@@ -16,7 +16,7 @@
 #include "client_cpp/remote_env.h"
 #include "common/value.h"
 #include "rl/train/command_line.h"
-#include "rl/train/loop.h"
+#include "rl/train/loop_options.h"
 
 namespace gymrpc::train {
 

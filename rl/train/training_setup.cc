@@ -7,6 +7,7 @@
 #include "common/status_macros.h"
 #include "rl/agents/hyperparameters.h"
 #include "rl/agents/make_agent.h"
+#include "rl/train/loop.h"
 
 namespace gymrpc::train {
 

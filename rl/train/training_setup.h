@@ -15,7 +15,7 @@
 #include "client_cpp/remote_env.h"
 #include "common/space.h"
 #include "rl/agents/agent.h"
-#include "rl/train/loop.h"
+#include "rl/train/training_result.h"
 #include "rl/train/training_settings.h"
 
 namespace gymrpc::train {

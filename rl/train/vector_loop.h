@@ -3,9 +3,9 @@
 // the server moves N environment steps; the agent sees each copy's step as one Experience, in
 // copy order. Budgets count environment steps (N per vector step) and finished episodes;
 // evaluations, the kept best policy, logs and the final evaluation are Train's
-// (LoopOptions, loop.h), on a single evaluation environment, and so are reconnects, checkpoints
-// and resuming: copies that were lost (VectorEnv::Reconnect) drop every episode in flight, and
-// the new copies are reset with seed + steps done + i.
+// (LoopOptions, loop_options.h), on a single evaluation environment, and so are reconnects,
+// checkpoints and resuming: copies that were lost (VectorEnv::Reconnect) drop every episode in
+// flight, and the new copies are reset with seed + steps done + i.
 //
 // The copies must autoreset in SAME_STEP mode: a copy whose episode ends returns the reset
 // observation, and the transition's own next observation comes from info["final_obs"], so a
@@ -19,7 +19,8 @@
 #include "client_cpp/env.h"
 #include "client_cpp/vector_env.h"
 #include "rl/agents/agent.h"
-#include "rl/train/loop.h"
+#include "rl/train/loop_options.h"
+#include "rl/train/training_result.h"
 
 namespace gymrpc::train {
 

@@ -15,6 +15,7 @@
 #include "rl/agents/make_agent.h"
 #include "rl/agents/planning.h"
 #include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/evaluation.h"
 #include "rl/train/loop.h"
 #include "rl/train/vector_loop.h"
 #include "tests/integration/shared_server_test.h"

@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "rl/tensorboard/event_reader.h"
+#include "rl/train/evaluation.h"
 #include "rl/train/kwargs_flag.h"
 #include "rl/train/loop.h"
 #include "tests/log_files.h"

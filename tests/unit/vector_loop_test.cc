@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "rl/agents/make_agent.h"
+#include "rl/train/loop.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::train {
