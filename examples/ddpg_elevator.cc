@@ -1,6 +1,9 @@
 // DDPG on the elevator, trained over gRPC as a residual agent: the environment's own PID drives
-// the motor and the agent learns a correction on top of it (the thesis's "residual" setting),
-// then both are compared on the same seeded episodes. Start a server first (scripts/run), then:
+// the motor and the agent learns a correction on top of it (residual reinforcement learning, the
+// PID-plus-agent setting of *Reinforcement Learning for Control of Mechatronic Systems* (master's
+// thesis, Università Politecnica delle Marche, with Siemens Digital Industries Software),
+// section 3.1.1), then both are compared on the same seeded episodes. Start a server first
+// (scripts/run), then:
 //   build/examples/ddpg_elevator [--target=127.0.0.1:50051] [--steps=21000] [--seed=0]
 #include <algorithm>
 #include <cmath>

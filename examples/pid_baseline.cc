@@ -1,7 +1,9 @@
-// The built-in PID controller's return, the baseline the thesis compares its agents against:
-// make an environment with mode=pid, play one episode per seed (the action is ignored in that
-// mode, so any valid action will do) and print each return and the mean. Start a server first
-// (scripts/run), then:
+// The built-in PID controller's return, the baseline that *Reinforcement Learning for Control of
+// Mechatronic Systems* (master's thesis, Università Politecnica delle Marche, with Siemens Digital
+// Industries Software), section 3.1.3, compares its agents against (the "PID only" case): make an
+// environment with mode=pid, play one episode per seed (the action is ignored in that mode, so any
+// valid action will do) and print each return and the mean. Start a server first (scripts/run),
+// then:
 //   build/examples/pid_baseline [--env=PendulumCart-v0] [--seeds=10]
 #include <iostream>
 #include <vector>

@@ -1,5 +1,5 @@
-// Tabular Q-learning on Taxi-v3, trained over gRPC: the seed article's experiment in C++.
-// Start a server first (scripts/run), then:
+// Tabular Q-learning on Taxi-v3, trained over gRPC: the experiment of the article *Model-free RL:
+// an overview*, in C++. Start a server first (scripts/run), then:
 //   build/examples/q_learning_taxi [--target=127.0.0.1:50051] [--episodes=2000] [--seed=0]
 #include <iostream>
 

@@ -1,5 +1,6 @@
 // Planning on a known model (Gymnasium's env.unwrapped.P, RemoteEnv::GetTransitionModel()):
-// value iteration and policy iteration, as in the lecture notes.
+// value iteration and policy iteration, as in the lecture slides *Embedded AI – DRL for intelligent
+// robotics*.
 //
 // Both back up Q(s, a) = sum over outcomes of p * (r + (terminated ? 0 : discount * V(s'))):
 // an outcome with terminated = true is worth its reward alone, with no bootstrap from the next

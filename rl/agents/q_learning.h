@@ -10,7 +10,9 @@
 //
 // The agent works on any Discrete / MultiDiscrete / Box spaces through a Discretizer (see
 // discretizer.h): Box observations are binned and Box actions take evenly spaced levels, so it
-// runs on PendulumCart-v0 as the thesis did.
+// runs on PendulumCart-v0, as Q-learning ran on the pendulum on a cart of *Reinforcement Learning
+// for Control of Mechatronic Systems* (master's thesis, Università Politecnica delle Marche, with
+// Siemens Digital Industries Software), section 3.1.2.
 //
 // Schedules count episodes: Act, Observe and Metrics use the values of the current episode
 // (0 for the first), and EndEpisode moves on to the next; only the learning rate may count

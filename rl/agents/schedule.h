@@ -7,7 +7,8 @@
 //                 (reaches the floor at t = decay_duration and stays there)
 //   exponential   value(t) = max(floor, initial * exp(-decay * t))
 //                 (decay is a rate per unit of t: 0 keeps the initial value, 0.01 a unit takes
-//                 e-fold 100 units, the thesis swept 1e-3 ... 1e-1)
+//                 e-fold 100 units; *Reinforcement Learning for Control of Mechatronic Systems*,
+//                 section 3.1.3, swept 1e-3 ... 1e-1)
 //   polynomial    value(t) = max(floor, initial / (1 + t)^decay)
 //                 (decay is the power: 0 keeps the initial value, 1 is the harmonic
 //                 initial / (1 + t); as a step size counted per state-action visit, a power in

@@ -17,7 +17,8 @@ struct Tuned {
 
 const std::vector<Tuned>& Table() {
   static const auto* table = new std::vector<Tuned>{
-      // The seed article's settings, but epsilon never below 0.1: at 0, a rarely visited
+      // The settings of the article *Model-free RL: an overview*, but epsilon never below 0.1: at
+      // 0, a rarely visited
       // state's underestimated best action is never tried again.
       {"q_learning",
        "Taxi-v3",

@@ -1,9 +1,10 @@
 // The baseline a sweep's runs are divided by (--baseline): "pid", the environment in mode=pid
-// with the sweep's other kwargs (its built-in controller, which ignores the actions: the
-// thesis's "PID only"), or the path of a saved policy, played greedily on the sweep's
-// environment. Either is evaluated on the runs' final evaluation episodes: the same number, reset
-// with the same seeds (LoopOptions::final_eval_seed + k), so a run and the baseline meet the same
-// starts and pushes.
+// with the sweep's other kwargs (its built-in controller, which ignores the actions: the "PID
+// only" case of *Reinforcement Learning for Control of Mechatronic Systems* (master's thesis,
+// Università Politecnica delle Marche, with Siemens Digital Industries Software), section 3.1.3),
+// or the path of a saved policy, played greedily on the sweep's environment. Either is evaluated on
+// the runs' final evaluation episodes: the same number, reset with the same seeds
+// (LoopOptions::final_eval_seed + k), so a run and the baseline meet the same starts and pushes.
 #ifndef GYMRPC_RL_SWEEP_BASELINE_H_
 #define GYMRPC_RL_SWEEP_BASELINE_H_
 

@@ -1,4 +1,6 @@
-// gymrpc-sweep: a grid of trainings, as the thesis ran them by hand, in one command: every
+// gymrpc-sweep: a grid of trainings, such as the 25 that *Reinforcement Learning for Control of
+// Mechatronic Systems* (master's thesis, Università Politecnica delle Marche, with Siemens Digital
+// Industries Software), section 3.1.3, ran one by one for its heatmaps, in one command: every
 // combination of the --grid values times every seed, trained concurrently over one or more
 // gymrpc-servers, each evaluated on the same episodes, and drawn as heatmaps of the maximum and
 // mean evaluation return (divided by a baseline's with --baseline).

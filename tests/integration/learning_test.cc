@@ -1,5 +1,6 @@
 // Learning, measured: the agents train against the real server over loopback with fixed seeds
-// and budgets, and must reach the issue's targets (CTest label "learning").
+// and budgets, and must reach fixed targets: a greedy return in most seeds, a tracking error
+// near the PID's (CTest label "learning").
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -103,7 +104,7 @@ Tracking MeasureTracking(client::Env& env, Agent& agent, int episodes, const Ste
   return tracking;
 }
 
-TEST_F(LearningTest, ValueIterationOverTheWireGivesTheSlidesTable) {
+TEST_F(LearningTest, ValueIterationOverTheWireGivesThe3x4Table) {
   std::unique_ptr<client::RemoteEnv> env = MakeOrDie("GridWorld-v0", {{"preset", "3x4"}});
   ASSERT_NE(env, nullptr);
   absl::StatusOr<TransitionModel> model = env->GetTransitionModel();
@@ -213,8 +214,8 @@ int LearningTest::SeedsReaching(const std::string& agent_name, const std::string
 }
 
 TEST_F(LearningTest, DqnOverTheWireBalancesCartPoleInFourOfFiveSeeds) {
-  // The issue's budget is 100,000 steps; training stops once 10 evaluation episodes all last
-  // the full 500 steps.
+  // 100,000 steps, twice the 50,000 that Stable-Baselines3's DQN with rl-zoo's settings trains
+  // CartPole-v1 for; training stops once 10 evaluation episodes all last the full 500 steps.
   EXPECT_GE(SeedsReaching("dqn", "CartPole-v1",
                           {.max_steps = 100000,
                            .eval_every_steps = 2500,
@@ -250,7 +251,8 @@ TEST_F(LearningTest, DqnCollectingFromEightCopiesBalancesCartPole) {
 }
 
 TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUpInFourOfFiveSeeds) {
-  // The issue's budget is 20,000 steps; an evaluation at -150 or better ends training early.
+  // 20,000 steps, the budget of RLtools' own TD3 Pendulum-v1 example; an evaluation at -150 or
+  // better ends training early.
   EXPECT_GE(SeedsReaching("ddpg", "Pendulum-v1",
                           {.max_steps = 20000,
                            .eval_every_steps = 2000,
@@ -323,7 +325,9 @@ void LearningTest::ExpectElevatorAgentWithinTheMargin(const std::string& agent_n
             << " m/s^2; pid alone: " << pid.mean_error * 1000 << " mm, " << pid.peak
             << " m/s^2 (ratio " << learned.mean_error / pid.mean_error << ")\n";
   EXPECT_LE(learned.mean_error, 1.2 * pid.mean_error);
-  // A ride inside 1.5 m/s^2, as the issue asks of DDPG (and DQN gives too).
+  // A ride inside 1.5 m/s^2 (the acceleration above which *Reinforcement Learning for Control of
+  // Mechatronic Systems*, section 3.2.3, penalised a ride is 1 m/s^2), which DDPG must keep and DQN
+  // keeps too.
   EXPECT_LE(learned.peak, 1.5);
 }
 

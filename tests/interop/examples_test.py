@@ -281,12 +281,12 @@ class ExamplesTest(unittest.TestCase):
         self.assertGreater(curve[-1], 5)
         self.assertGreater(int(steps), 2000 * 10)
 
-    def test_value_iteration_prints_the_notes_table_and_reaches_the_goal(self):
+    def test_value_iteration_prints_the_3x4_table_and_reaches_the_goal(self):
         result = self.run_agent(self.value_iteration,
                                 f"--target={self.server.target}")
         self.assertEqual(result.returncode, 0, result.stderr)
-        # The notes' 3x4 table for gamma 0.9, the wall and the terminal cells
-        # shown as the map's #, G and P.
+        # The 3x4 table for gamma 0.9 of the lecture slides *Embedded AI – DRL for intelligent robotics*,
+        # the wall and the terminal cells shown as the map's #, G and P.
         self.assertRegex(
             result.stdout,
             r"(?m)^values \(discount 0\.9\):\n"

@@ -173,7 +173,7 @@ TEST(DiscretizerTest, BadActionSettingsAreErrors) {
   ExpectInvalid(Space::Discrete(2), Space::Box(-kInf, kInf, {1}), {}, "unbounded");
 }
 
-TEST(DiscretizerTest, PendulumCartLikeSpacesAsInTheThesis) {
+TEST(DiscretizerTest, PendulumCartLikeSpaces) {
   // PendulumCart-v0's Box(6) observation and Box(1) force: 6 bins a dimension, 5 force levels.
   // Bounds as in envs/physics/pendulum_cart.cc (the client never includes envs/).
   const Space observation =

@@ -94,9 +94,10 @@ TEST(PlanningTest, StochasticOutcomesAreWeightedByTheirProbability) {
   }
 }
 
-TEST(PlanningTest, ValueIterationReproducesTheSlidesTableAndPolicy) {
+TEST(PlanningTest, ValueIterationReproducesThe3x4TableAndPolicy) {
   const TransitionModel model = ModelOf("GridWorld-v0", {{"preset", "3x4"}});
-  // V = 0.81 0.9 1 / 0.73 _ 0.9 / 0.66 0.73 0.81 0.73, gamma 0.9.
+  // V = 0.81 0.9 1 / 0.73 _ 0.9 / 0.66 0.73 0.81 0.73, gamma 0.9, as in the lecture slides
+  // *Embedded AI – DRL for intelligent robotics*.
   const std::vector<std::pair<int64_t, double>> expected = {
       {0, 0.81}, {1, 0.9},  {2, 1.0},   {4, 0.73},  {6, 0.9},
       {8, 0.66}, {9, 0.73}, {10, 0.81}, {11, 0.73},

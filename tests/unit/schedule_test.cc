@@ -53,7 +53,8 @@ TEST(ScheduleTest, LinearReachesTheFloorAfterTheDurationAndStays) {
 }
 
 TEST(ScheduleTest, LinearTaxiRecipeGoesFromOneToZeroOverHalfTheEpisodes) {
-  // The seed notes' Taxi recipe: 20,000 episodes, epsilon 1 -> 0 over the first 10,000.
+  // The Taxi recipe of the article *Model-free RL: an overview*: 20,000 episodes, epsilon 1 -> 0
+  // over the first 10,000.
   const Schedule schedule = MakeOk(
       {.kind = ScheduleKind::kLinear, .initial = 1.0, .floor = 0.0, .decay_duration = 10'000});
   EXPECT_DOUBLE_EQ(schedule.Value(2'500), 0.75);
@@ -73,10 +74,11 @@ TEST(ScheduleTest, ExponentialIsInitialTimesExpOfMinusRateTimesTWithAFloor) {
   EXPECT_GT(schedule.Value(299), 0.05);
   EXPECT_EQ(schedule.Value(300), 0.05);
   EXPECT_EQ(schedule.Value(100'000), 0.05);
-  // The thesis's learning rate: 0.5 with decay 10^-3 per episode.
-  const Schedule thesis =
+  // The pendulum's Q-learning rate in *Reinforcement Learning for Control of Mechatronic Systems*,
+  // section 3.1.3: 0.5 with decay 10^-3 per episode.
+  const Schedule pendulum_learning_rate =
       MakeOk({.kind = ScheduleKind::kExponential, .initial = 0.5, .floor = 0.0, .decay = 1e-3});
-  EXPECT_DOUBLE_EQ(thesis.Value(1000), 0.5 * std::exp(-1.0));
+  EXPECT_DOUBLE_EQ(pendulum_learning_rate.Value(1000), 0.5 * std::exp(-1.0));
   // No decay is constant.
   const Schedule flat = MakeOk({.kind = ScheduleKind::kExponential, .initial = 0.3});
   EXPECT_EQ(flat.Value(12345), 0.3);

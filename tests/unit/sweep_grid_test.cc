@@ -37,7 +37,8 @@ TEST(GridFlagTest, AListKeepsItsValuesAsGivenInOrder) {
 }
 
 TEST(GridFlagTest, ALogRangeIsEvenlySpacedOnALogScale) {
-  // The thesis's exploration decays: 10^-3, 10^-2.5, ..., 10^-1.
+  // The exploration decays that *Reinforcement Learning for Control of Mechatronic Systems*,
+  // section 3.1.3, swept: 10^-3, 10^-2.5, ..., 10^-1.
   EXPECT_THAT(ValuesOf("epsilon_decay=log:1e-3:1e-1:5"),
               ElementsAre("0.001", "0.00316228", "0.01", "0.0316228", "0.1"));
   EXPECT_THAT(ValuesOf("x=log:100:1:3"), ElementsAre("100", "10", "1"));

@@ -496,7 +496,8 @@ int OptimalStarts(const TransitionModel& model, const TaxiReference& reference, 
 }
 
 TEST(TaxiLearningTest, QLearningBecomesOptimalFromEveryStartWithin5000Episodes) {
-  // lr 0.5, gamma 0.95 as in the seed notes; epsilon 1 -> 0.1 linearly over the 5000 episodes.
+  // lr 0.5, gamma 0.95 as in the article *Model-free RL: an overview*; epsilon 1 -> 0.1 linearly
+  // over the 5000 episodes.
   const Values values = {{"learning_rate", "0.5"},
                          {"discount", "0.95"},
                          {"epsilon_schedule", "linear"},
