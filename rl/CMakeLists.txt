@@ -7,6 +7,7 @@ add_subdirectory(tensorboard)
 add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc nn/mlp_file.cc)
 target_link_libraries(gymrpc_nn PUBLIC gymrpc_common Eigen3::Eigen)
 gymrpc_set_warnings(gymrpc_nn)
+add_library(gymrpc::nn ALIAS gymrpc_nn)
 
 # The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
 add_library(gymrpc_agents
@@ -29,6 +30,7 @@ add_library(gymrpc_agents
 )
 target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)
+add_library(gymrpc::agents ALIAS gymrpc_agents)
 
 # The training loop and gymrpc-train.
 add_library(gymrpc_train
@@ -48,6 +50,7 @@ add_library(gymrpc_train
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
                                    absl::str_format)
 gymrpc_set_warnings(gymrpc_train)
+add_library(gymrpc::train ALIAS gymrpc_train)
 
 add_executable(gymrpc-train train/train_main.cc)
 target_link_libraries(gymrpc-train PRIVATE gymrpc_train)

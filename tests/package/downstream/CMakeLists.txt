@@ -1,5 +1,6 @@
-# A project of a gymrpc user: it finds the installed package and links gymrpc::client, as the
-# README says. tests/package/package_test.sh builds it against a fresh `cmake --install`.
+# A project of a gymrpc user: it finds the installed package and links gymrpc::client and the RL
+# library's gymrpc::train, as the README says. tests/package/package_test.sh builds it against a
+# fresh `cmake --install`.
 cmake_minimum_required(VERSION 3.25)
 project(gymrpc_downstream LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -12,3 +13,6 @@ endif()
 
 add_executable(play_taxi play_taxi.cc)
 target_link_libraries(play_taxi PRIVATE gymrpc::client)
+
+add_executable(train_taxi train_taxi.cc)
+target_link_libraries(train_taxi PRIVATE gymrpc::train)
