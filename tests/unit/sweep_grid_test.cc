@@ -100,7 +100,7 @@ TEST(GridTest, AHyperparameterInTwoFlagsIsAnError) {
   EXPECT_THAT(std::string(grid.status().message()), HasSubstr("a is given twice"));
 }
 
-TEST(RunPlanTest, EveryCombinationRunsWithEverySeedUnderANameThatSaysWhat) {
+TEST(SweepPlanTest, EveryCombinationRunsWithEverySeedUnderANameThatSaysWhat) {
   absl::StatusOr<Grid> grid = Grid::Make({{"lr", {"0.1", "0.5"}}, {"gamma", {"0.9"}}});
   ASSERT_TRUE(grid.ok());
   absl::StatusOr<std::vector<PlannedRun>> runs = PlanRuns(*grid, 2, 7);
@@ -115,7 +115,7 @@ TEST(RunPlanTest, EveryCombinationRunsWithEverySeedUnderANameThatSaysWhat) {
   EXPECT_EQ((*runs)[3].seed, 8u);
 }
 
-TEST(RunPlanTest, NamesAreSafeAsDirectories) {
+TEST(SweepPlanTest, NamesAreSafeAsDirectories) {
   absl::StatusOr<Grid> grid = Grid::Make({{"policy", {"a/b c"}}});
   ASSERT_TRUE(grid.ok());
   absl::StatusOr<std::vector<PlannedRun>> runs = PlanRuns(*grid, 1, 0);
@@ -124,7 +124,7 @@ TEST(RunPlanTest, NamesAreSafeAsDirectories) {
   EXPECT_EQ((*runs)[0].values[0], "a/b c");  // The agent still gets the value itself.
 }
 
-TEST(RunPlanTest, NamesThatCollideOnceMadeSafeAreAnError) {
+TEST(SweepPlanTest, NamesThatCollideOnceMadeSafeAreAnError) {
   absl::StatusOr<Grid> grid = Grid::Make({{"policy", {"a/b", "a b"}}});
   ASSERT_TRUE(grid.ok());
   absl::StatusOr<std::vector<PlannedRun>> runs = PlanRuns(*grid, 1, 0);
@@ -132,7 +132,7 @@ TEST(RunPlanTest, NamesThatCollideOnceMadeSafeAreAnError) {
   EXPECT_THAT(std::string(runs.status().message()), HasSubstr("policy=a_b,seed=0"));
 }
 
-TEST(RunPlanTest, ASweepNeedsASeed) {
+TEST(SweepPlanTest, ASweepNeedsASeed) {
   absl::StatusOr<Grid> grid = Grid::Make({});
   ASSERT_TRUE(grid.ok());
   EXPECT_EQ(PlanRuns(*grid, 0, 0).status().code(), absl::StatusCode::kInvalidArgument);
