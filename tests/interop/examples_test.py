@@ -285,8 +285,9 @@ class ExamplesTest(unittest.TestCase):
         result = self.run_agent(self.value_iteration,
                                 f"--target={self.server.target}")
         self.assertEqual(result.returncode, 0, result.stderr)
-        # The 3x4 table for gamma 0.9 of the lecture slides *Embedded AI – DRL for intelligent robotics*,
-        # the wall and the terminal cells shown as the map's #, G and P.
+        # The 3x4 table for gamma 0.9 of the lecture slides *Embedded AI – DRL
+        # for intelligent robotics*, the wall and the terminal cells shown as
+        # the map's #, G and P.
         self.assertRegex(
             result.stdout,
             r"(?m)^values \(discount 0\.9\):\n"
