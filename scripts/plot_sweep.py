@@ -100,7 +100,9 @@ def draw(out_png, out_csv, rows, y, x, panel, values_of, stats, dpi):
         n_rows, n_cols = len(stats), len(panel_values)
         places = [(s, p) for s in range(len(stats))
                   for p in range(len(panel_values))]
-    else:  # Fig. 16's layout in *Reinforcement Learning for Control of Mechatronic Systems*: max and mean side by side, ratios below.
+    else:
+        # Fig. 16's layout in *Reinforcement Learning for Control of Mechatronic
+        # Systems*, section 3.1.3: max and mean side by side, ratios below.
         n_rows, n_cols = math.ceil(len(stats) / 2), 2
         places = [(s, 0) for s in range(len(stats))]
     cell = 0.75
