@@ -1,6 +1,9 @@
 // DDPG on the elevator, trained over gRPC as a residual agent: the environment's own PID drives
-// the motor and the agent learns a correction on top of it (the thesis's "residual" setting),
-// then both are compared on the same seeded episodes. Start a server first (scripts/run), then:
+// the motor and the agent learns a correction on top of it (residual reinforcement learning, the
+// PID-plus-agent setting of *Reinforcement Learning for Control of Mechatronic Systems* (master's
+// thesis, Università Politecnica delle Marche, with Siemens Digital Industries Software),
+// section 3.1.1), then both are compared on the same seeded episodes. Start a server first
+// (scripts/run), then:
 //   build/examples/ddpg_elevator [--target=127.0.0.1:50051] [--steps=21000] [--seed=0]
 #include <algorithm>
 #include <cmath>
@@ -11,6 +14,7 @@
 #include "gflags/gflags.h"
 #include "rl/agents/make_agent.h"
 #include "rl/agents/tuned_hyperparameters.h"
+#include "rl/train/evaluation.h"
 #include "rl/train/loop.h"
 
 DEFINE_string(target, "127.0.0.1:50051", "the gymrpc-server to use");

@@ -4,9 +4,10 @@
 add_subdirectory(tensorboard)
 
 # Neural networks on Eigen: MLP, losses, Adam.
-add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc)
+add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc nn/mlp_file.cc)
 target_link_libraries(gymrpc_nn PUBLIC gymrpc_common Eigen3::Eigen)
 gymrpc_set_warnings(gymrpc_nn)
+add_library(gymrpc::nn ALIAS gymrpc_nn)
 
 # The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
 add_library(gymrpc_agents
@@ -29,16 +30,28 @@ add_library(gymrpc_agents
 )
 target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)
+add_library(gymrpc::agents ALIAS gymrpc_agents)
 
 # The training loop and gymrpc-train.
-add_library(gymrpc_train train/atomic_file.cc train/checkpoint.cc train/command_line.cc
-                         train/connection_flags.cc train/csv_writer.cc
-                         train/frame_stack_observation.cc train/kwargs_flag.cc
-                         train/loop.cc train/progress_line.cc train/run_settings.cc
-                         train/run_training.cc train/training_run.cc train/vector_loop.cc)
+add_library(gymrpc_train
+  train/checkpoint.cc
+  train/command_line.cc
+  train/connection_flags.cc
+  train/csv_writer.cc
+  train/evaluation.cc
+  train/frame_stack_observation.cc
+  train/kwargs_flag.cc
+  train/loop.cc
+  train/progress_line.cc
+  train/training_bookkeeping.cc
+  train/training_settings.cc
+  train/training_setup.cc
+  train/vector_loop.cc
+)
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard
                                    absl::str_format)
 gymrpc_set_warnings(gymrpc_train)
+add_library(gymrpc::train ALIAS gymrpc_train)
 
 add_executable(gymrpc-train train/train_main.cc)
 target_link_libraries(gymrpc-train PRIVATE gymrpc_train)
@@ -46,11 +59,22 @@ gymrpc_set_warnings(gymrpc-train)
 
 # Hyperparameter sweeps and gymrpc-sweep, which draws its heatmaps with scripts/plot_sweep.py
 # (matplotlib: Debian's interpreter when the build found it).
-add_library(gymrpc_sweep sweep/baseline.cc sweep/combinations.cc sweep/csv_fields.cc
-                         sweep/evaluation_file.cc sweep/grid.cc sweep/hyperparameter_check.cc
-                         sweep/parallel_runs.cc sweep/run_plan.cc sweep/runs_file.cc
-                         sweep/summary.cc sweep/sweep_directory.cc sweep/sweep_flags.cc
-                         sweep/sweep_progress.cc sweep/sweep_run.cc)
+add_library(gymrpc_sweep
+  sweep/baseline.cc
+  sweep/combinations.cc
+  sweep/csv_fields.cc
+  sweep/evaluation_file.cc
+  sweep/grid.cc
+  sweep/hyperparameter_check.cc
+  sweep/runs_csv.cc
+  sweep/scheduler.cc
+  sweep/summary.cc
+  sweep/sweep_directory.cc
+  sweep/sweep_flags.cc
+  sweep/sweep_plan.cc
+  sweep/sweep_progress.cc
+  sweep/train_sweep_run.cc
+)
 target_link_libraries(gymrpc_sweep PUBLIC gymrpc_train)
 gymrpc_set_warnings(gymrpc_sweep)
 

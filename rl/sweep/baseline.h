@@ -1,9 +1,10 @@
 // The baseline a sweep's runs are divided by (--baseline): "pid", the environment in mode=pid
-// with the sweep's other kwargs (its built-in controller, which ignores the actions: the
-// thesis's "PID only"), or the path of a saved policy, played greedily on the sweep's
-// environment. Either is evaluated on the runs' final evaluation episodes: the same number, reset
-// with the same seeds (LoopOptions::final_eval_seed + k), so a run and the baseline meet the same
-// starts and pushes.
+// with the sweep's other kwargs (its built-in controller, which ignores the actions: the "PID
+// only" case of *Reinforcement Learning for Control of Mechatronic Systems* (master's thesis,
+// Università Politecnica delle Marche, with Siemens Digital Industries Software), section 3.1.3),
+// or the path of a saved policy, played greedily on the sweep's environment. Either is evaluated on
+// the runs' final evaluation episodes: the same number, reset with the same seeds
+// (LoopOptions::final_eval_seed + k), so a run and the baseline meet the same starts and pushes.
 #ifndef GYMRPC_RL_SWEEP_BASELINE_H_
 #define GYMRPC_RL_SWEEP_BASELINE_H_
 
@@ -13,8 +14,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "rl/train/loop.h"
-#include "rl/train/run_settings.h"
+#include "rl/train/evaluation.h"
+#include "rl/train/training_settings.h"
 
 namespace gymrpc::sweep {
 
@@ -30,7 +31,7 @@ struct Baseline {
 // agent's Load's for a policy it cannot read.
 absl::StatusOr<Baseline> EvaluateBaseline(const std::string& name,
                                           const std::shared_ptr<grpc::Channel>& channel,
-                                          const train::RunSettings& settings);
+                                          const train::TrainingSettings& settings);
 
 }  // namespace gymrpc::sweep
 

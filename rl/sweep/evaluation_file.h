@@ -8,11 +8,12 @@
 #include <string>
 
 #include "absl/status/status.h"
-#include "rl/train/loop.h"
+#include "rl/train/evaluation.h"
 
 namespace gymrpc::sweep {
 
-// Episode k was reset with first_seed + k. Written atomically; Unavailable when it cannot be.
+// Episode k was reset with first_seed + k. Written atomically (common/atomic_file.h), whose
+// errors name the file.
 absl::Status WriteEvaluationFile(const std::string& path, const train::Evaluation& evaluation,
                                  uint64_t first_seed);
 

@@ -1,5 +1,6 @@
 // SweepFlags: gymrpc-sweep's command line: the run settings it shares with gymrpc-train
-// (train/run_settings.h, train/connection_flags.h), the grid, seeds and runs, and its own flags.
+// (train/training_settings.h, train/connection_flags.h), the grid, seeds and runs, and its own
+// flags.
 #ifndef GYMRPC_RL_SWEEP_SWEEP_FLAGS_H_
 #define GYMRPC_RL_SWEEP_SWEEP_FLAGS_H_
 
@@ -11,9 +12,9 @@
 #include "absl/status/statusor.h"
 #include "client_cpp/channel.h"
 #include "rl/sweep/grid.h"
-#include "rl/sweep/run_plan.h"
+#include "rl/sweep/sweep_plan.h"
 #include "rl/train/command_line.h"
-#include "rl/train/run_settings.h"
+#include "rl/train/training_settings.h"
 
 namespace gymrpc::sweep {
 
@@ -21,7 +22,7 @@ extern const char kSweepUsage[];
 
 struct SweepFlags {
   // What every run shares; a run adds its grid values, seed and directory (SettingsOfRun).
-  train::RunSettings settings;
+  train::TrainingSettings settings;
   std::string env_kwargs;  // As --env_kwargs gave them, for the summary.
   Grid grid;
   int64_t seeds = 1;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "rl/sweep/grid.h"
-#include "rl/sweep/run_plan.h"
+#include "rl/sweep/sweep_plan.h"
 
 namespace gymrpc::sweep {
 namespace {
@@ -37,7 +37,8 @@ TEST(GridFlagTest, AListKeepsItsValuesAsGivenInOrder) {
 }
 
 TEST(GridFlagTest, ALogRangeIsEvenlySpacedOnALogScale) {
-  // The thesis's exploration decays: 10^-3, 10^-2.5, ..., 10^-1.
+  // The exploration decays that *Reinforcement Learning for Control of Mechatronic Systems*,
+  // section 3.1.3, swept: 10^-3, 10^-2.5, ..., 10^-1.
   EXPECT_THAT(ValuesOf("epsilon_decay=log:1e-3:1e-1:5"),
               ElementsAre("0.001", "0.00316228", "0.01", "0.0316228", "0.1"));
   EXPECT_THAT(ValuesOf("x=log:100:1:3"), ElementsAre("100", "10", "1"));
@@ -99,7 +100,7 @@ TEST(GridTest, AHyperparameterInTwoFlagsIsAnError) {
   EXPECT_THAT(std::string(grid.status().message()), HasSubstr("a is given twice"));
 }
 
-TEST(RunPlanTest, EveryCombinationRunsWithEverySeedUnderANameThatSaysWhat) {
+TEST(SweepPlanTest, EveryCombinationRunsWithEverySeedUnderANameThatSaysWhat) {
   absl::StatusOr<Grid> grid = Grid::Make({{"lr", {"0.1", "0.5"}}, {"gamma", {"0.9"}}});
   ASSERT_TRUE(grid.ok());
   absl::StatusOr<std::vector<PlannedRun>> runs = PlanRuns(*grid, 2, 7);
@@ -114,7 +115,7 @@ TEST(RunPlanTest, EveryCombinationRunsWithEverySeedUnderANameThatSaysWhat) {
   EXPECT_EQ((*runs)[3].seed, 8u);
 }
 
-TEST(RunPlanTest, NamesAreSafeAsDirectories) {
+TEST(SweepPlanTest, NamesAreSafeAsDirectories) {
   absl::StatusOr<Grid> grid = Grid::Make({{"policy", {"a/b c"}}});
   ASSERT_TRUE(grid.ok());
   absl::StatusOr<std::vector<PlannedRun>> runs = PlanRuns(*grid, 1, 0);
@@ -123,7 +124,7 @@ TEST(RunPlanTest, NamesAreSafeAsDirectories) {
   EXPECT_EQ((*runs)[0].values[0], "a/b c");  // The agent still gets the value itself.
 }
 
-TEST(RunPlanTest, NamesThatCollideOnceMadeSafeAreAnError) {
+TEST(SweepPlanTest, NamesThatCollideOnceMadeSafeAreAnError) {
   absl::StatusOr<Grid> grid = Grid::Make({{"policy", {"a/b", "a b"}}});
   ASSERT_TRUE(grid.ok());
   absl::StatusOr<std::vector<PlannedRun>> runs = PlanRuns(*grid, 1, 0);
@@ -131,7 +132,7 @@ TEST(RunPlanTest, NamesThatCollideOnceMadeSafeAreAnError) {
   EXPECT_THAT(std::string(runs.status().message()), HasSubstr("policy=a_b,seed=0"));
 }
 
-TEST(RunPlanTest, ASweepNeedsASeed) {
+TEST(SweepPlanTest, ASweepNeedsASeed) {
   absl::StatusOr<Grid> grid = Grid::Make({});
   ASSERT_TRUE(grid.ok());
   EXPECT_EQ(PlanRuns(*grid, 0, 0).status().code(), absl::StatusCode::kInvalidArgument);
