@@ -71,8 +71,8 @@ v1::VectorStepResponse VectorStepResponseOf(const VectorStepResult& result) {
   v1::VectorStepResponse response;
   wire::TensorToProto(result.observations, response.mutable_observations());
   for (double reward : result.rewards) response.add_rewards(reward);
-  for (bool terminated : result.terminated) response.add_terminated(terminated);
-  for (bool truncated : result.truncated) response.add_truncated(truncated);
+  for (bool terminated : result.terminated) response.add_terminations(terminated);
+  for (bool truncated : result.truncated) response.add_truncations(truncated);
   wire::PackInfos(result.infos, response.mutable_packed_infos(), response.mutable_infos());
   return response;
 }

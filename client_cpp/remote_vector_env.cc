@@ -129,8 +129,8 @@ absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
                    wire::UnpackInfos(response->packed_infos(), response->infos(), num_envs_));
   VectorStepResult result{std::move(observations),
                           {response->rewards().begin(), response->rewards().end()},
-                          {response->terminated().begin(), response->terminated().end()},
-                          {response->truncated().begin(), response->truncated().end()},
+                          {response->terminations().begin(), response->terminations().end()},
+                          {response->truncations().begin(), response->truncations().end()},
                           std::move(infos)};
   const size_t n = static_cast<size_t>(num_envs_);
   if (result.rewards.size() != n || result.terminated.size() != n || result.truncated.size() != n ||

@@ -333,8 +333,8 @@ absl::Status EnvHandlers::VectorStepHandle(const std::string& caller, const std:
   ASSIGN_OR_RETURN(VectorStepResult result, vector_env->Step(actions));
   wire::TensorToProto(result.observations, response->mutable_observations());
   response->mutable_rewards()->Add(result.rewards.begin(), result.rewards.end());
-  for (bool terminated : result.terminated) response->add_terminated(terminated);
-  for (bool truncated : result.truncated) response->add_truncated(truncated);
+  for (bool terminated : result.terminated) response->add_terminations(terminated);
+  for (bool truncated : result.truncated) response->add_truncations(truncated);
   InfosToProto(result.infos, session->pack_infos, response);
   return absl::OkStatus();
 }

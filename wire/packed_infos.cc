@@ -168,7 +168,7 @@ void PackKey(const std::string& key, const KeyPlan& plan, const std::vector<Stru
     } else {
       AppendZeros(row_size, tensor);
     }
-    if (!everyone) packed->add_present(present);
+    if (!everyone) packed->add_present_flags(present);
   }
 }
 
@@ -216,13 +216,13 @@ absl::Status UnpackKey(const v1::PackedInfo& packed, std::vector<Struct>& infos)
     return absl::InvalidArgumentError(absl::StrCat(what, " has shape ", ShapeString(shape),
                                                    ", not a shape of packed lists of values"));
   }
-  if (packed.present_size() != 0 && packed.present_size() != copies) {
+  if (packed.present_flags_size() != 0 && packed.present_flags_size() != copies) {
     return absl::InvalidArgumentError(
-        absl::StrCat(what, " marks ", packed.present_size(), " copies, not ", copies));
+        absl::StrCat(what, " marks ", packed.present_flags_size(), " copies, not ", copies));
   }
   const int64_t row_size = copies == 0 ? 0 : values.size() / copies;
   for (int64_t i = 0; i < copies; ++i) {
-    if (packed.present_size() != 0 && !packed.present(static_cast<int>(i))) continue;
+    if (packed.present_flags_size() != 0 && !packed.present_flags(static_cast<int>(i))) continue;
     int64_t next = i * row_size;
     if (!infos[i].try_emplace(packed.key(), RowValue(values, row_shape, next)).second) {
       return absl::InvalidArgumentError(

@@ -147,8 +147,8 @@ class RemoteVectorEnv(compat.VectorEnv):
         response = self._call("VectorStep", request)
         return (tensors.to_numpy(response.observations),
                 np.array(response.rewards, dtype=np.float64),
-                np.array(response.terminated, dtype=np.bool_),
-                np.array(response.truncated, dtype=np.bool_),
+                np.array(response.terminations, dtype=np.bool_),
+                np.array(response.truncations, dtype=np.bool_),
                 self._batch_infos(response))
 
     def render(self) -> None:
@@ -220,7 +220,7 @@ class RemoteVectorEnv(compat.VectorEnv):
         infos = vector_info.batch_infos(per_copy, self.num_envs)
         for packed in response.packed_infos:
             values = tensors.to_numpy(packed.values)
-            present = (np.array(packed.present, dtype=np.bool_) if packed.present
+            present = (np.array(packed.present_flags, dtype=np.bool_) if packed.present_flags
                        else np.ones(self.num_envs, dtype=np.bool_))
             if values.shape[:1] != (self.num_envs,) or present.shape != (self.num_envs,):
                 raise ValueError(f"packed info {packed.key!r} has shape {values.shape} and "

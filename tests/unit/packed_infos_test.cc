@@ -80,7 +80,7 @@ TEST(PackedInfosTest, NumbersBoolsAndListsPackOneTensorPerKey) {
   EXPECT_EQ(mask.values().dtype(), v1::DTYPE_INT64);
   EXPECT_THAT(Shape(mask), ElementsAre(2, 3));
   EXPECT_THAT(mask.values().int64_values(), ElementsAre(1, 0, 1, 0, 1, 1));
-  EXPECT_THAT(mask.present(), IsEmpty());  // every copy has it
+  EXPECT_THAT(mask.present_flags(), IsEmpty());  // every copy has it
 
   const v1::PackedInfo& done = *Find(packed, "done");
   EXPECT_EQ(done.values().dtype(), v1::DTYPE_BOOL);
@@ -107,14 +107,14 @@ TEST(PackedInfosTest, CopiesWithoutAKeyAreMaskedOutAndZeroFilled) {
   const Packed packed = Pack(infos);
   const v1::PackedInfo& prob = *Find(packed, "prob");
   EXPECT_THAT(prob.values().float64_values(), ElementsAre(0.25, 0.0, 0.5));
-  EXPECT_THAT(prob.present(), ElementsAre(true, false, true));
+  EXPECT_THAT(prob.present_flags(), ElementsAre(true, false, true));
   const v1::PackedInfo& flag = *Find(packed, "flag");
   EXPECT_THAT(flag.values().bool_values(), ElementsAre(true, false, false));
-  EXPECT_THAT(flag.present(), ElementsAre(true, false, false));
+  EXPECT_THAT(flag.present_flags(), ElementsAre(true, false, false));
   const v1::PackedInfo& mask = *Find(packed, "mask");
   EXPECT_THAT(Shape(mask), ElementsAre(3, 2));
   EXPECT_THAT(mask.values().int64_values(), ElementsAre(0, 0, 0, 0, 1, 1));
-  EXPECT_THAT(mask.present(), ElementsAre(false, false, true));
+  EXPECT_THAT(mask.present_flags(), ElementsAre(false, false, true));
   EXPECT_EQ(OverTheWire(infos), infos);
 }
 
@@ -191,7 +191,7 @@ TEST(PackedInfosTest, SameStepAutoresetInfosRoundTripExactly) {
   infos[1]["final_info"] = step_info;
   const Packed packed = Pack(infos);
   EXPECT_THAT(PackedKeys(packed), ElementsAre("action_mask", "final_obs", "prob"));
-  EXPECT_THAT(Find(packed, "final_obs")->present(), ElementsAre(false, true, false, false));
+  EXPECT_THAT(Find(packed, "final_obs")->present_flags(), ElementsAre(false, true, false, false));
   ASSERT_EQ(packed.per_copy.size(), 4);
   EXPECT_EQ(packed.per_copy[0].fields_size(), 0);
   EXPECT_EQ(packed.per_copy[1].fields_size(), 1);
@@ -256,7 +256,7 @@ TEST(PackedInfosTest, MalformedAnswersAreRefusedWithAReason) {
   EXPECT_THAT(refusal(twice, 2), HasSubstr("gives copy 0 a key it has already"));
 
   Packed mask = Pack(infos);
-  mask.packed[0].add_present(true);
+  mask.packed[0].add_present_flags(true);
   EXPECT_THAT(refusal(mask, 2), HasSubstr("marks 1 copies, not 2"));
 
   Packed float32 = Pack(infos);
