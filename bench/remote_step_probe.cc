@@ -7,6 +7,7 @@
 #include "common/status_macros.h"
 #include "gymrpc/v1/env_service.pb.h"
 #include "wire/convert.h"
+#include "wire/results_convert.h"
 
 namespace gymrpc::bench {
 namespace {
@@ -16,11 +17,7 @@ constexpr size_t kNumActions = 4096;
 
 v1::StepResponse StepResponseOf(const StepResult& result) {
   v1::StepResponse response;
-  wire::TensorToProto(result.observation, response.mutable_observation());
-  response.set_reward(result.reward);
-  response.set_terminated(result.terminated);
-  response.set_truncated(result.truncated);
-  wire::StructToProto(result.info, response.mutable_info());
+  wire::StepResultToProto(result, &response);
   return response;
 }
 

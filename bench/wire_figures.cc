@@ -25,7 +25,7 @@
 #include "envs/vector_env.h"
 #include "gymrpc/v1/env_service.pb.h"
 #include "wire/convert.h"
-#include "wire/packed_infos.h"
+#include "wire/results_convert.h"
 
 namespace gymrpc::bench {
 namespace {
@@ -69,11 +69,7 @@ absl::Status TimeInto(const std::function<absl::Status()>& fn, std::vector<doubl
 // The answer as the server sends it to RemoteVectorEnv, which asks for packed infos.
 v1::VectorStepResponse VectorStepResponseOf(const VectorStepResult& result) {
   v1::VectorStepResponse response;
-  wire::TensorToProto(result.observations, response.mutable_observations());
-  for (double reward : result.rewards) response.add_rewards(reward);
-  for (bool terminated : result.terminated) response.add_terminations(terminated);
-  for (bool truncated : result.truncated) response.add_truncations(truncated);
-  wire::PackInfos(result.infos, response.mutable_packed_infos(), response.mutable_infos());
+  wire::VectorStepResultToProto(result, /*pack_infos=*/true, &response);
   return response;
 }
 

@@ -1,64 +1,23 @@
 #include "server/env_handlers.h"
 
 #include <mutex>
-#include <variant>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 #include "glog/logging.h"
 #include "wire/convert.h"
-#include "wire/packed_infos.h"
+#include "wire/results_convert.h"
+#include "wire/spec_convert.h"
 
 namespace gymrpc::server {
 namespace {
 
-v1::KwargType KwargTypeToProto(KwargType type) {
-  switch (type) {
-    case KwargType::kBool:
-      return v1::KWARG_TYPE_BOOL;
-    case KwargType::kInt:
-      return v1::KWARG_TYPE_INT;
-    case KwargType::kDouble:
-      return v1::KWARG_TYPE_DOUBLE;
-    case KwargType::kString:
-      return v1::KWARG_TYPE_STRING;
-    case KwargType::kDoubleList:
-      return v1::KWARG_TYPE_DOUBLE_LIST;
-    case KwargType::kStringList:
-      return v1::KWARG_TYPE_STRING_LIST;
-  }
-  return v1::KWARG_TYPE_UNSPECIFIED;
-}
-
-// The spec of an environment as made: the registry's entry with the environment's own spaces
-// (those of one copy, for a vector environment).
-void SpecToProto(const EnvSpec& spec, const Space& observation_space, const Space& action_space,
-                 bool has_transition_model, std::optional<int> max_episode_steps,
-                 v1::EnvSpec* proto) {
-  proto->set_id(spec.id);
-  proto->set_description(spec.description);
-  wire::SpaceToProto(observation_space, proto->mutable_observation_space());
-  wire::SpaceToProto(action_space, proto->mutable_action_space());
-  if (max_episode_steps) proto->set_max_episode_steps(*max_episode_steps);
-  if (spec.reward_threshold) proto->set_reward_threshold(*spec.reward_threshold);
-  for (const std::string& mode : spec.render_modes) proto->add_render_modes(mode);
-  for (const KwargSpec& kwarg : spec.kwargs) {
-    v1::KwargSpec* out = proto->add_kwargs();
-    out->set_name(kwarg.name);
-    out->set_type(KwargTypeToProto(kwarg.type));
-    wire::ValueToProto(kwarg.default_value, out->mutable_default_value());
-    out->set_description(kwarg.description);
-    for (const std::string& choice : kwarg.choices) out->add_choices(choice);
-    if (kwarg.min) out->set_min(*kwarg.min);
-    if (kwarg.max) out->set_max(*kwarg.max);
-  }
-  proto->set_has_transition_model(has_transition_model);
-}
-
+// The spec of an environment as made: the registry's entry with the environment's own spaces.
 void SpecToProto(const EnvSpec& spec, const envs::Env& env, std::optional<int> max_episode_steps,
                  v1::EnvSpec* proto) {
-  SpecToProto(spec, env.observation_space(), env.action_space(), env.transition_model() != nullptr,
-              max_episode_steps, proto);
+  wire::EnvSpecToProto(spec, env.observation_space(), env.action_space(),
+                       env.transition_model() != nullptr, max_episode_steps, proto);
 }
 
 // The environment of a session that holds one; FailedPrecondition for a vector environment.
@@ -77,33 +36,6 @@ absl::StatusOr<envs::VectorEnv*> VectorEnvOf(const Session& session, absl::strin
                    ", not a vector environment; use Reset "
                    "and Step, or Make with num_envs for a vector environment to ",
                    call));
-}
-
-// The copies' infos into a vector answer: packed per key when its client asked at Make, with no
-// per-copy Struct for the keys that pack; otherwise one Struct per copy, as old clients read.
-template <typename VectorResponse>
-void InfosToProto(const std::vector<Struct>& infos, bool pack, VectorResponse* response) {
-  if (pack) {
-    wire::PackInfos(infos, response->mutable_packed_infos(), response->mutable_infos());
-    return;
-  }
-  for (const Struct& info : infos) wire::StructToProto(info, response->add_infos());
-}
-
-absl::StatusOr<AutoresetMode> AutoresetModeFromProto(v1::AutoresetMode mode) {
-  switch (mode) {
-    case v1::AUTORESET_MODE_UNSPECIFIED:
-    case v1::AUTORESET_MODE_NEXT_STEP:
-      return AutoresetMode::kNextStep;
-    case v1::AUTORESET_MODE_SAME_STEP:
-      return AutoresetMode::kSameStep;
-    case v1::AUTORESET_MODE_DISABLED:
-      return AutoresetMode::kDisabled;
-    default:
-      return absl::InvalidArgumentError(
-          absl::StrCat("autoreset_mode ", static_cast<int>(mode),
-                       " is not an AutoresetMode (NEXT_STEP, SAME_STEP or DISABLED)"));
-  }
 }
 
 }  // namespace
@@ -191,13 +123,14 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
         "vector environments do not render: leave render_mode empty, or make single "
         "environments to render");
   }
-  ASSIGN_OR_RETURN(AutoresetMode mode, AutoresetModeFromProto(request.autoreset_mode()));
+  ASSIGN_OR_RETURN(AutoresetMode mode, wire::AutoresetModeFromProto(request.autoreset_mode()));
   ASSIGN_OR_RETURN(
       std::unique_ptr<envs::VectorEnv> vector_env,
       envs::MakeVectorEnv(registry_, request.env_id(), num_envs,
                           wire::StructFromProto(request.kwargs()), max_episode_steps, mode, pool_));
-  SpecToProto(spec, vector_env->single_observation_space(), vector_env->single_action_space(),
-              /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
+  wire::EnvSpecToProto(spec, vector_env->single_observation_space(),
+                       vector_env->single_action_space(),
+                       /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle,
                    sessions_.Add(spec.id, std::move(vector_env), caller, request.pack_infos()));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
@@ -216,8 +149,7 @@ absl::Status EnvHandlers::ResetHandle(const std::string& caller, const std::stri
       request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(ResetResult result, env->Reset(seed, options));
-  wire::TensorToProto(result.observation, response->mutable_observation());
-  wire::StructToProto(result.info, response->mutable_info());
+  wire::ResetResultToProto(result, response);
   return absl::OkStatus();
 }
 
@@ -236,11 +168,7 @@ absl::Status EnvHandlers::StepHandle(const std::string& caller, const std::strin
   ASSIGN_OR_RETURN(Tensor action, wire::TensorFromProto(request.action(), "action"));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(StepResult result, env->Step(action));
-  wire::TensorToProto(result.observation, response->mutable_observation());
-  response->set_reward(result.reward);
-  response->set_terminated(result.terminated);
-  response->set_truncated(result.truncated);
-  wire::StructToProto(result.info, response->mutable_info());
+  wire::StepResultToProto(result, response);
   return absl::OkStatus();
 }
 
@@ -255,11 +183,7 @@ absl::Status EnvHandlers::RenderHandle(const std::string& caller, const std::str
   ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "Render"));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(RenderFrame frame, env->Render());
-  if (auto* text = std::get_if<std::string>(&frame)) {
-    response->set_ansi(std::move(*text));
-  } else {
-    wire::TensorToProto(std::get<Tensor>(frame), response->mutable_rgb_array());
-  }
+  wire::RenderFrameToProto(std::move(frame), response);
   return absl::OkStatus();
 }
 
@@ -308,8 +232,7 @@ absl::Status EnvHandlers::VectorResetHandle(const std::string& caller, const std
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(VectorResetResult result,
                    vector_env->Reset(seed, options, mask.empty() ? nullptr : &mask));
-  wire::TensorToProto(result.observations, response->mutable_observations());
-  InfosToProto(result.infos, session->pack_infos, response);
+  wire::VectorResetResultToProto(result, session->pack_infos, response);
   return absl::OkStatus();
 }
 
@@ -331,11 +254,7 @@ absl::Status EnvHandlers::VectorStepHandle(const std::string& caller, const std:
   ASSIGN_OR_RETURN(Tensor actions, wire::TensorFromProto(request.actions(), "actions"));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(VectorStepResult result, vector_env->Step(actions));
-  wire::TensorToProto(result.observations, response->mutable_observations());
-  response->mutable_rewards()->Add(result.rewards.begin(), result.rewards.end());
-  for (bool terminated : result.terminated) response->add_terminations(terminated);
-  for (bool truncated : result.truncated) response->add_truncations(truncated);
-  InfosToProto(result.infos, session->pack_infos, response);
+  wire::VectorStepResultToProto(result, session->pack_infos, response);
   return absl::OkStatus();
 }
 
@@ -393,9 +312,7 @@ absl::Status EnvHandlers::SessionRequest(const std::string& caller,
   }
   if (!status.ok()) {
     response->Clear();
-    v1::SessionError* error = response->mutable_error();
-    error->set_code(static_cast<int>(status.code()));
-    error->set_message(std::string(status.message()));
+    wire::StatusToProto(status, response->mutable_error());
   }
   return absl::OkStatus();
 }

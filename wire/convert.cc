@@ -263,4 +263,17 @@ absl::Status FromGrpcStatus(const grpc::Status& status) {
   return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
 }
 
+void StatusToProto(const absl::Status& status, v1::SessionError* proto) {
+  proto->set_code(static_cast<int>(status.code()));
+  proto->set_message(std::string(status.message()));
+}
+
+absl::Status StatusFromProto(const v1::SessionError& proto) {
+  if (proto.code() == 0) {
+    return absl::UnknownError(
+        absl::StrCat("the server refused the request with code 0 (OK): ", proto.message()));
+  }
+  return absl::Status(static_cast<absl::StatusCode>(proto.code()), proto.message());
+}
+
 }  // namespace gymrpc::wire

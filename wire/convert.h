@@ -1,6 +1,9 @@
-// The one place where core types (common/) and gymrpc.v1 messages meet. The server converts a
-// request once on the way in and a result once on the way out; the client does the reverse.
-// Everything coming from the wire is checked here, so the rest of the code can trust it.
+// wire/ is the one place where core types (common/) and gymrpc.v1 messages meet. The server
+// converts a request once on the way in and a result once on the way out; the client does the
+// reverse. Everything coming from the wire is checked here, so the rest of the code can trust
+// it. This file holds the vocabulary every message uses: tensors, spaces, values and structs,
+// the transition model, and statuses; spec_convert.h holds environment specs, results_convert.h
+// what reset, step and render return, packed_infos.h a vector environment's infos.
 #ifndef GYMRPC_WIRE_CONVERT_H_
 #define GYMRPC_WIRE_CONVERT_H_
 
@@ -42,6 +45,12 @@ absl::StatusOr<TransitionModel> TransitionModelFromProto(
 // absl and gRPC share their code numbers; these keep code and message.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 absl::Status FromGrpcStatus(const grpc::Status& status);
+
+// A refused Session request as SessionResponse.error carries it: the code and message its unary
+// call would have failed with. `status` is not OK. Back, an error whose code is 0 (OK, which
+// no server sends) reads as UNKNOWN, so that a refusal never passes for an answer.
+void StatusToProto(const absl::Status& status, v1::SessionError* proto);
+absl::Status StatusFromProto(const v1::SessionError& proto);
 
 }  // namespace gymrpc::wire
 
