@@ -5,6 +5,7 @@
 #include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
+#include "wire/results_convert.h"
 
 namespace gymrpc::client {
 
@@ -47,7 +48,7 @@ RemoteEnv::RemoteEnv(std::shared_ptr<grpc::Channel> channel, MakeOptions options
       spec_(std::move(spec)),
       observation_space_(std::move(observation_space)),
       action_space_(std::move(action_space)),
-      session_(*stub_, handle_) {}
+      transport_(MakeEnvTransport(options_.streaming, *stub_, handle_, options_.timeout)) {}
 
 RemoteEnv::~RemoteEnv() {
   if (!closed_) Close().IgnoreError();
@@ -66,80 +67,38 @@ absl::StatusOr<ResetResult> RemoteEnv::Reset(std::optional<uint64_t> seed, const
   v1::ResetRequest request;
   if (seed) request.set_seed(*seed);
   wire::StructToProto(options, request.mutable_options());
-  v1::ResetResponse unary_response;
-  v1::SessionResponse session_response;
-  const v1::ResetResponse* response = &unary_response;
-  if (options_.streaming) {
-    v1::SessionRequest session_request;
-    *session_request.mutable_reset() = std::move(request);
-    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
-    response = &session_response.reset();
-  } else {
-    request.set_handle(handle_);
-    RETURN_IF_ERROR(wire::FromGrpcStatus(
-        stub_->Reset(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
-  }
-  ASSIGN_OR_RETURN(Tensor observation,
-                   wire::TensorFromProto(response->observation(), "observation"));
-  return ResetResult{std::move(observation), wire::StructFromProto(response->info())};
+  v1::ResetResponse response;
+  RETURN_IF_ERROR(transport_->Reset(request, &response));
+  return wire::ResetResultFromProto(response);
 }
 
 absl::StatusOr<StepResult> RemoteEnv::Step(const Tensor& action) {
   RETURN_IF_ERROR(CheckOpen());
-  v1::StepResponse unary_response;
-  v1::SessionResponse session_response;
-  const v1::StepResponse* response = &unary_response;
-  if (options_.streaming) {
-    v1::SessionRequest session_request;
-    wire::TensorToProto(action, session_request.mutable_step()->mutable_action());
-    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
-    response = &session_response.step();
-  } else {
-    v1::StepRequest request;
-    request.set_handle(handle_);
-    wire::TensorToProto(action, request.mutable_action());
-    RETURN_IF_ERROR(wire::FromGrpcStatus(
-        stub_->Step(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
-  }
-  ASSIGN_OR_RETURN(Tensor observation,
-                   wire::TensorFromProto(response->observation(), "observation"));
-  return StepResult{std::move(observation), response->reward(), response->terminated(),
-                    response->truncated(), wire::StructFromProto(response->info())};
+  v1::StepRequest request;
+  wire::TensorToProto(action, request.mutable_action());
+  v1::StepResponse response;
+  RETURN_IF_ERROR(transport_->Step(request, &response));
+  return wire::StepResultFromProto(response);
 }
 
 absl::StatusOr<RenderFrame> RemoteEnv::Render() {
   RETURN_IF_ERROR(CheckOpen());
-  v1::RenderResponse unary_response;
-  v1::SessionResponse session_response;
-  v1::RenderResponse* response = &unary_response;
-  if (options_.streaming) {
-    v1::SessionRequest session_request;
-    session_request.mutable_render();
-    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
-    response = session_response.mutable_render();
-  } else {
-    v1::RenderRequest request;
-    request.set_handle(handle_);
-    RETURN_IF_ERROR(wire::FromGrpcStatus(
-        stub_->Render(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
-  }
-  if (response->has_rgb_array()) {
-    ASSIGN_OR_RETURN(Tensor image, wire::TensorFromProto(response->rgb_array(), "rgb_array"));
-    return RenderFrame(std::move(image));
-  }
-  return RenderFrame(std::move(*response->mutable_ansi()));
+  v1::RenderRequest request;
+  v1::RenderResponse response;
+  RETURN_IF_ERROR(transport_->Render(request, &response));
+  return wire::RenderFrameFromProto(std::move(response));
 }
 
 absl::Status RemoteEnv::Close() {
   if (closed_) return absl::OkStatus();
-  session_.End();  // The stream ends before the environment goes.
+  transport_->End();  // A stream ends before the environment goes.
   closed_ = true;
   return CloseHandle(*stub_, handle_, options_.timeout);
 }
 
 absl::Status RemoteEnv::Reconnect() {
   RETURN_IF_ERROR(CheckOpen());
-  session_.End();  // A stream to a server that went away is broken anyway.
+  transport_->End();  // A stream to a server that went away is broken anyway.
   ASSIGN_OR_RETURN(v1::MakeResponse response,
                    RemakeWhenServerAnswers(*channel_, *stub_, handle_, make_request_,
                                            options_.timeout, options_.reconnect));
@@ -156,7 +115,7 @@ absl::Status RemoteEnv::Reconnect() {
   }
   handle_ = std::move(*response.mutable_handle());
   spec_ = std::move(*response.mutable_spec());
-  session_.Rebind(handle_);
+  transport_->Rebind(handle_);
   return absl::OkStatus();
 }
 

@@ -22,7 +22,7 @@
 
 #include "client_cpp/backoff.h"
 #include "client_cpp/env.h"
-#include "client_cpp/session_stream.h"
+#include "client_cpp/env_transport.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
 
 namespace gymrpc::client {
@@ -34,8 +34,8 @@ struct MakeOptions {
   std::optional<int> max_episode_steps;
   // The deadline of each call, from when it starts.
   std::chrono::milliseconds timeout{10'000};
-  // Reset, Step and Render travel on one Session stream (session_stream.h) instead of a unary
-  // call each: the same answers and errors, without a round of call setup per step. A stream
+  // Reset, Step and Render travel on one Session stream (streaming_transport.h) instead of a
+  // unary call each: the same answers and errors, without a round of call setup per step. A stream
   // that ends or misses a deadline fails that call; the next call opens a new stream.
   bool streaming = false;
   // How Reconnect waits for a server that went away: 250 ms growing to 5 s between attempts,
@@ -110,7 +110,7 @@ class RemoteEnv final : public Env {
   Space observation_space_;
   Space action_space_;
   bool closed_ = false;
-  BoundSession session_;  // used with MakeOptions::streaming
+  std::unique_ptr<EnvTransport> transport_;  // unary calls, or the Session stream
 };
 
 // The specs of every environment the server offers (for their default kwargs).

@@ -5,24 +5,9 @@
 #include "client_cpp/unary_call.h"
 #include "common/status_macros.h"
 #include "wire/convert.h"
-#include "wire/packed_infos.h"
+#include "wire/results_convert.h"
 
 namespace gymrpc::client {
-namespace {
-
-v1::AutoresetMode AutoresetModeToProto(AutoresetMode mode) {
-  switch (mode) {
-    case AutoresetMode::kNextStep:
-      return v1::AUTORESET_MODE_NEXT_STEP;
-    case AutoresetMode::kSameStep:
-      return v1::AUTORESET_MODE_SAME_STEP;
-    case AutoresetMode::kDisabled:
-      return v1::AUTORESET_MODE_DISABLED;
-  }
-  return v1::AUTORESET_MODE_UNSPECIFIED;
-}
-
-}  // namespace
 
 absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> RemoteVectorEnv::Make(
     std::shared_ptr<grpc::Channel> channel, std::string_view env_id, int num_envs,
@@ -31,7 +16,7 @@ absl::StatusOr<std::unique_ptr<RemoteVectorEnv>> RemoteVectorEnv::Make(
   request.set_env_id(std::string(env_id));
   wire::StructToProto(kwargs, request.mutable_kwargs());
   request.set_num_envs(num_envs);
-  request.set_autoreset_mode(AutoresetModeToProto(options.autoreset_mode));
+  request.set_autoreset_mode(wire::AutoresetModeToProto(options.autoreset_mode));
   // Packed infos cost a tensor per key rather than a Struct per copy; an old server ignores
   // the field and answers per copy, which UnpackInfos reads as well.
   request.set_pack_infos(true);
@@ -64,7 +49,7 @@ RemoteVectorEnv::RemoteVectorEnv(std::shared_ptr<grpc::Channel> channel, VectorM
       single_action_space_(std::move(single_action)),
       observation_space_(std::move(observation)),
       action_space_(std::move(action)),
-      session_(*stub_, handle_) {}
+      transport_(MakeEnvTransport(options_.streaming, *stub_, handle_, options_.timeout)) {}
 
 RemoteVectorEnv::~RemoteVectorEnv() {
   if (!closed_) Close().IgnoreError();
@@ -85,65 +70,24 @@ absl::StatusOr<VectorResetResult> RemoteVectorEnv::Reset(std::optional<uint64_t>
   v1::VectorResetRequest request;
   if (seed) request.set_seed(*seed);
   wire::StructToProto(options, request.mutable_options());
-  for (bool reset : mask) request.add_reset_mask(reset);
-  v1::VectorResetResponse unary_response;
-  v1::SessionResponse session_response;
-  const v1::VectorResetResponse* response = &unary_response;
-  if (options_.streaming) {
-    v1::SessionRequest session_request;
-    *session_request.mutable_vector_reset() = std::move(request);
-    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
-    response = &session_response.vector_reset();
-  } else {
-    request.set_handle(handle_);
-    RETURN_IF_ERROR(wire::FromGrpcStatus(
-        stub_->VectorReset(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
-  }
-  ASSIGN_OR_RETURN(Tensor observations,
-                   wire::TensorFromProto(response->observations(), "observations"));
-  ASSIGN_OR_RETURN(std::vector<Struct> infos,
-                   wire::UnpackInfos(response->packed_infos(), response->infos(), num_envs_));
-  return VectorResetResult{std::move(observations), std::move(infos)};
+  request.mutable_reset_mask()->Add(mask.begin(), mask.end());
+  v1::VectorResetResponse response;
+  RETURN_IF_ERROR(transport_->VectorReset(request, &response));
+  return wire::VectorResetResultFromProto(response, num_envs_);
 }
 
 absl::StatusOr<VectorStepResult> RemoteVectorEnv::Step(const Tensor& actions) {
   RETURN_IF_ERROR(CheckOpen());
-  v1::VectorStepResponse unary_response;
-  v1::SessionResponse session_response;
-  const v1::VectorStepResponse* response = &unary_response;
-  if (options_.streaming) {
-    v1::SessionRequest session_request;
-    wire::TensorToProto(actions, session_request.mutable_vector_step()->mutable_actions());
-    RETURN_IF_ERROR(session_.Call(session_request, &session_response, options_.timeout));
-    response = &session_response.vector_step();
-  } else {
-    v1::VectorStepRequest request;
-    request.set_handle(handle_);
-    wire::TensorToProto(actions, request.mutable_actions());
-    RETURN_IF_ERROR(wire::FromGrpcStatus(
-        stub_->VectorStep(ContextWithTimeout(options_.timeout).get(), request, &unary_response)));
-  }
-  ASSIGN_OR_RETURN(Tensor observations,
-                   wire::TensorFromProto(response->observations(), "observations"));
-  ASSIGN_OR_RETURN(std::vector<Struct> infos,
-                   wire::UnpackInfos(response->packed_infos(), response->infos(), num_envs_));
-  VectorStepResult result{std::move(observations),
-                          {response->rewards().begin(), response->rewards().end()},
-                          {response->terminations().begin(), response->terminations().end()},
-                          {response->truncations().begin(), response->truncations().end()},
-                          std::move(infos)};
-  const size_t n = static_cast<size_t>(num_envs_);
-  if (result.rewards.size() != n || result.terminated.size() != n || result.truncated.size() != n ||
-      result.infos.size() != n) {
-    return absl::DataLossError(absl::StrCat("the server answered a step of ", num_envs_,
-                                            " copies with another number of results"));
-  }
-  return result;
+  v1::VectorStepRequest request;
+  wire::TensorToProto(actions, request.mutable_actions());
+  v1::VectorStepResponse response;
+  RETURN_IF_ERROR(transport_->VectorStep(request, &response));
+  return wire::VectorStepResultFromProto(response, num_envs_);
 }
 
 absl::Status RemoteVectorEnv::Reconnect() {
   RETURN_IF_ERROR(CheckOpen());
-  session_.End();
+  transport_->End();
   ASSIGN_OR_RETURN(v1::MakeResponse response,
                    RemakeWhenServerAnswers(*channel_, *stub_, handle_, make_request_,
                                            options_.timeout, options_.reconnect));
@@ -162,13 +106,13 @@ absl::Status RemoteVectorEnv::Reconnect() {
   }
   handle_ = std::move(*response.mutable_handle());
   spec_ = std::move(*response.mutable_spec());
-  session_.Rebind(handle_);
+  transport_->Rebind(handle_);
   return absl::OkStatus();
 }
 
 absl::Status RemoteVectorEnv::Close() {
   if (closed_) return absl::OkStatus();
-  session_.End();
+  transport_->End();
   closed_ = true;
   return CloseHandle(*stub_, handle_, options_.timeout);
 }

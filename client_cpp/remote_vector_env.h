@@ -22,7 +22,7 @@
 
 #include "absl/status/statusor.h"
 #include "client_cpp/backoff.h"
-#include "client_cpp/session_stream.h"
+#include "client_cpp/env_transport.h"
 #include "client_cpp/vector_env.h"
 #include "common/gym_types.h"
 #include "common/space.h"
@@ -99,7 +99,7 @@ class RemoteVectorEnv final : public VectorEnv {
   Space observation_space_;
   Space action_space_;
   bool closed_ = false;
-  BoundSession session_;  // used with VectorMakeOptions::streaming
+  std::unique_ptr<EnvTransport> transport_;  // unary calls, or the Session stream
 };
 
 }  // namespace gymrpc::client

@@ -100,44 +100,8 @@ absl::Status SessionStream::Call(const v1::SessionRequest& request, v1::SessionR
                          : wire::FromGrpcStatus(status);
     return *ended_;
   }
-  if (response->has_error()) {
-    return absl::Status(static_cast<absl::StatusCode>(response->error().code()),
-                        response->error().message());
-  }
+  if (response->has_error()) return wire::StatusFromProto(response->error());
   return absl::OkStatus();
-}
-
-absl::Status BoundSession::Call(v1::SessionRequest& request, v1::SessionResponse* response,
-                                std::chrono::milliseconds timeout) {
-  if (stream_ == nullptr || stream_->broken()) {
-    stream_ = std::make_unique<SessionStream>(stub_);
-    bound_ = false;
-  }
-  // The stream is bound by its first request; later ones need not repeat the handle.
-  if (!bound_) {
-    switch (request.request_case()) {
-      case v1::SessionRequest::kReset:
-        request.mutable_reset()->set_handle(handle_);
-        break;
-      case v1::SessionRequest::kStep:
-        request.mutable_step()->set_handle(handle_);
-        break;
-      case v1::SessionRequest::kRender:
-        request.mutable_render()->set_handle(handle_);
-        break;
-      case v1::SessionRequest::kVectorReset:
-        request.mutable_vector_reset()->set_handle(handle_);
-        break;
-      case v1::SessionRequest::kVectorStep:
-        request.mutable_vector_step()->set_handle(handle_);
-        break;
-      case v1::SessionRequest::REQUEST_NOT_SET:
-        break;
-    }
-  }
-  const absl::Status status = stream_->Call(request, response, timeout);
-  bound_ = !stream_->broken();
-  return status;
 }
 
 }  // namespace gymrpc::client

@@ -1,6 +1,7 @@
 // SessionStream: the client's end of a Session stream (proto/gymrpc/v1/env_service.proto):
-// one request out, its answer back, each with a deadline. RemoteEnv uses it for Reset, Step and
-// Render when made with MakeOptions::streaming, which saves a round of call setup per step.
+// one request out, its answer back, each with a deadline. StreamingTransport
+// (streaming_transport.h) carries an environment's calls on it when the environment is made
+// with MakeOptions::streaming, which saves a round of call setup per step.
 //
 // The stream runs on a completion queue of its own that the calling thread drives: the answer
 // is read by the thread that waits for it, with no hand-over from one of gRPC's threads, which
@@ -18,7 +19,6 @@
 #include <chrono>
 #include <memory>
 #include <optional>
-#include <string>
 
 #include "absl/status/status.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
@@ -65,31 +65,6 @@ class SessionStream {
   unsigned failed_ = 0;
   // Why every Call fails, once the stream is broken.
   std::optional<absl::Status> ended_;
-};
-
-// BoundSession: the Session stream of one environment as its client holds it: opened at the
-// first call (and again after a stream broke), given the handle on its first request only.
-class BoundSession {
- public:
-  BoundSession(v1::EnvService::Stub& stub, std::string handle)
-      : stub_(stub), handle_(std::move(handle)) {}
-
-  // Sends `request` (its handle left empty) and waits up to `timeout` for the answer.
-  absl::Status Call(v1::SessionRequest& request, v1::SessionResponse* response,
-                    std::chrono::milliseconds timeout);
-  // Ends the stream, if one is open.
-  void End() { stream_.reset(); }
-  // Ends the stream; the next call opens one for `handle` (an environment made again).
-  void Rebind(std::string handle) {
-    End();
-    handle_ = std::move(handle);
-  }
-
- private:
-  v1::EnvService::Stub& stub_;
-  std::string handle_;
-  std::unique_ptr<SessionStream> stream_;
-  bool bound_ = false;  // the open stream knows the handle
 };
 
 }  // namespace gymrpc::client
