@@ -27,7 +27,8 @@ class RemoteEnv {
     this.callOptions = callOptions;
     // The opaque handle naming the environment on the server.
     this.handle = made.handle;
-    // gymrpc.v1.EnvSpec: id, spaces, max_episode_steps, render_modes, kwargs, ...
+    // gymrpc.v1.EnvSpec: id, spaces, max_episode_steps, render_modes, and the KwargSpec lists
+    // kwargs (what make accepts) and reset_options (what reset accepts), ...
     this.spec = made.spec;
     this.observationSpace = made.spec.observation_space;
     this.actionSpace = made.spec.action_space;

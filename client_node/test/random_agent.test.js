@@ -98,6 +98,10 @@ describe('the Node.js client against gymrpc-server', { timeout: 240_000 }, () =>
     assert.equal(env.observationSpace.discrete.n, String(TAXI_STATES));
     assert.equal(env.actionSpace.discrete.n, '6');
     assert.equal(env.spec.max_episode_steps, TAXI_MAX_STEPS);
+    // The spec's kwargs and reset options arrive alike, as lists of KwargSpec messages.
+    assert.deepEqual(env.spec.kwargs.map((kwarg) => kwarg.name), ['is_rainy', 'fickle_passenger']);
+    assert.equal(env.spec.kwargs[0].type, 'KWARG_TYPE_BOOL');
+    assert.ok(Array.isArray(env.spec.reset_options));
 
     const reset = await env.reset({ seed });
     assert.equal(reset.observation, gymnasiumResetObservation(seed));

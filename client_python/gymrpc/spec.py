@@ -18,7 +18,8 @@ from gymrpc.v1 import env_service_pb2
 
 @dataclasses.dataclass
 class KwargSpec:
-    """One keyword argument the environment accepts at make time."""
+    """One keyword argument the environment accepts at make time, or one option its reset
+    accepts."""
 
     name: str
     # "bool", "int", "double", "string", "double_list" or "string_list".
@@ -58,11 +59,13 @@ class EnvSpec:
     additional_wrappers: tuple[Any, ...] = ()
     vector_entry_point: str | None = None
     # gymrpc's own: a paragraph on the environment, the render modes make accepts, every kwarg
-    # accepted with its type, default and meaning, and whether `env.P` answers.
+    # accepted with its type, default and meaning, whether `env.P` answers, and every option
+    # reset accepts, described as kwargs are.
     description: str = ""
     render_modes: tuple[str, ...] = ()
     accepted_kwargs: tuple[KwargSpec, ...] = ()
     has_transition_model: bool = False
+    accepted_reset_options: tuple[KwargSpec, ...] = ()
 
     @classmethod
     def from_proto(cls, message: env_service_pb2.EnvSpec,
@@ -77,4 +80,6 @@ class EnvSpec:
             description=message.description,
             render_modes=tuple(message.render_modes),
             accepted_kwargs=tuple(KwargSpec.from_proto(kwarg) for kwarg in message.kwargs),
-            has_transition_model=message.has_transition_model)
+            has_transition_model=message.has_transition_model,
+            accepted_reset_options=tuple(KwargSpec.from_proto(option)
+                                         for option in message.reset_options))

@@ -94,6 +94,11 @@ class RemoteEnvTest(ServerTestCase):
                          ["is_rainy", "fickle_passenger"])
         self.assertEqual(spec.accepted_kwargs[0].type, "bool")
         self.assertIs(spec.accepted_kwargs[0].default, False)
+        listed = next(listed for listed in self.raw_stub()("ListEnvs",
+                                                           env_service_pb2.ListEnvsRequest()).envs
+                      if listed.id == "Taxi-v3")
+        self.assertEqual([option.name for option in spec.accepted_reset_options],
+                         [option.name for option in listed.reset_options])
         self.assertTrue(env.handle)
 
     def test_reset_and_step_return_gymnasiums_tuples_and_types(self):

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The Python client's pieces that need no server: its stand-ins for gymnasium.spaces, the
-numpy <-> Tensor conversion of every dtype, Struct conversion and Gymnasium's batched infos.
+numpy <-> Tensor conversion of every dtype, Struct conversion, Gymnasium's batched infos and
+the spec read from an EnvSpec message.
 
 The spaces are checked against Gymnasium's documented behaviour: the same draws from the same
 seed (np.random.default_rng, as gymnasium.utils.seeding makes it), the same `contains` rules,
@@ -13,7 +14,8 @@ import numpy as np
 from google.protobuf import struct_pb2
 
 from gymrpc import space_proto, spaces, structs, tensors, vector_info
-from gymrpc.v1 import spaces_pb2, tensor_pb2
+from gymrpc.spec import EnvSpec, KwargSpec
+from gymrpc.v1 import env_service_pb2, spaces_pb2, tensor_pb2
 
 
 def draws(space, count):
@@ -371,6 +373,30 @@ class VectorInfoTest(unittest.TestCase):
         per_copy = vector_info.batch_infos([{"prob": 1.0}, {}, {"prob": 1.0}], 3)
         self.assertEqual(per_copy["prob"].dtype, infos["prob"].dtype)
         np.testing.assert_array_equal(per_copy["prob"], infos["prob"])
+
+
+class SpecTest(unittest.TestCase):
+
+    def test_kwargs_and_reset_options_are_read_alike(self):
+        message = env_service_pb2.EnvSpec(id="Toy-v0", max_episode_steps=50)
+        kwarg = message.kwargs.add(name="mode", type=env_service_pb2.KWARG_TYPE_STRING,
+                                   description="how", choices=["a", "b"])
+        kwarg.default_value.string_value = "a"
+        option = message.reset_options.add(name="low", type=env_service_pb2.KWARG_TYPE_DOUBLE,
+                                           description="lowest start", min=-1.0, max=0.0)
+        option.default_value.number_value = -0.05
+        flag = message.reset_options.add(name="fixed", type=env_service_pb2.KWARG_TYPE_BOOL)
+        flag.default_value.bool_value = False
+        spec = EnvSpec.from_proto(message, {"mode": "b"})
+        self.assertEqual((spec.id, spec.max_episode_steps, spec.kwargs),
+                         ("Toy-v0", 50, {"mode": "b"}))
+        self.assertEqual(spec.accepted_kwargs,
+                         (KwargSpec("mode", "string", "a", "how", ("a", "b")),))
+        self.assertEqual(spec.accepted_reset_options, (
+            KwargSpec("low", "double", -0.05, "lowest start", (), -1.0, 0.0),
+            KwargSpec("fixed", "bool", False, "")))
+        self.assertEqual(EnvSpec.from_proto(env_service_pb2.EnvSpec(id="Bare-v0"))
+                         .accepted_reset_options, ())
 
 
 if __name__ == "__main__":
