@@ -49,7 +49,7 @@ absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::s
       target_ratio_p50);
 }
 
-// The budget for a vector step: 2x the round trip plus 1.4x the in-process steps spread
+// The budget of a vector step: 2x the round trip plus 1.4x the in-process steps spread
 // over the cores.
 constexpr double kRoundTripFactor = 2.0;
 constexpr double kInProcessFactor = 1.4;

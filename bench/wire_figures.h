@@ -42,7 +42,7 @@ absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,
 
 // One unary RemoteVectorEnv::Step of `num_envs` copies of `env_id` (seeded random actions,
 // autoreset next-step, so no client resets), named "vector_step/<env_id>_x<num_envs>", against
-// the budget: 2x a raw round trip of the VectorStepRequest's and VectorStepResponse's
+// the vector step's budget: 2x a raw round trip of the VectorStepRequest's and VectorStepResponse's
 // sizes plus 1.4x the in-process time of the N steps on one thread over the cores the server
 // uses for them (min(N, hardware threads), its default --vector_threads). Both parts are timed
 // in the same baseline call, each percentile combined as the budget says. Target: ratio 1.
