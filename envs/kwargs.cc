@@ -6,9 +6,15 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "common/status_macros.h"
 
 namespace gymrpc::envs {
 namespace {
+
+// "kwarg" or "reset option", for the messages.
+const char* Noun(ArgumentKind kind) {
+  return kind == ArgumentKind::kKwarg ? "kwarg" : "reset option";
+}
 
 bool IsWholeNumber(const Value& v) {
   return v.is_number() && std::isfinite(v.number_value()) &&
@@ -41,34 +47,41 @@ std::string RangeText(const KwargSpec& spec) {
   return absl::StrCat("<= ", *spec.max);
 }
 
-absl::Status CheckNumber(absl::string_view env_id, const KwargSpec& spec, double x) {
+// "CartPole-v1: reset option 'low'", the start of every message about one key.
+std::string Subject(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec) {
+  return absl::StrCat(env_id, ": ", Noun(kind), " '", spec.name, "'");
+}
+
+absl::Status CheckNumber(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec,
+                         double x) {
   if (!std::isfinite(x)) {
     return absl::InvalidArgumentError(
-        absl::StrCat(env_id, ": kwarg '", spec.name, "' must be a finite number, got ", x));
+        absl::StrCat(Subject(env_id, kind, spec), " must be a finite number, got ", x));
   }
   if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
     return absl::InvalidArgumentError(
-        absl::StrCat(env_id, ": kwarg '", spec.name, "' must be ", RangeText(spec), ", got ", x));
+        absl::StrCat(Subject(env_id, kind, spec), " must be ", RangeText(spec), ", got ", x));
   }
   return absl::OkStatus();
 }
 
-absl::Status CheckValue(absl::string_view env_id, const KwargSpec& spec, const Value& v) {
+absl::Status CheckValue(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec,
+                        const Value& v) {
   if (!HasType(v, spec.type)) {
-    return absl::InvalidArgumentError(absl::StrCat(env_id, ": kwarg '", spec.name, "' must be a ",
+    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), " must be a ",
                                                    KwargTypeName(spec.type), ", got ",
                                                    v.DebugString(), " (", v.kind_name(), ")"));
   }
   if (spec.type == KwargType::kString && !spec.choices.empty() &&
       std::find(spec.choices.begin(), spec.choices.end(), v.string_value()) == spec.choices.end()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(env_id, ": kwarg '", spec.name, "' must be one of ",
-                     absl::StrJoin(spec.choices, ", "), "; got \"", v.string_value(), "\""));
+    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), " must be one of ",
+                                                   absl::StrJoin(spec.choices, ", "), "; got \"",
+                                                   v.string_value(), "\""));
   }
-  if (v.is_number()) return CheckNumber(env_id, spec, v.number_value());
+  if (v.is_number()) return CheckNumber(env_id, kind, spec, v.number_value());
   if (spec.type == KwargType::kDoubleList) {
     for (const Value& e : v.list_value()) {
-      if (absl::Status s = CheckNumber(env_id, spec, e.number_value()); !s.ok()) return s;
+      RETURN_IF_ERROR(CheckNumber(env_id, kind, spec, e.number_value()));
     }
   }
   return absl::OkStatus();
@@ -77,8 +90,13 @@ absl::Status CheckValue(absl::string_view env_id, const KwargSpec& spec, const V
 }  // namespace
 
 absl::StatusOr<Kwargs> Kwargs::Parse(absl::string_view env_id, const std::vector<KwargSpec>& specs,
-                                     const Struct& given) {
-  Kwargs kwargs;
+                                     const Struct& given, ArgumentKind kind) {
+  RETURN_IF_ERROR(Validate(env_id, specs, given, kind));
+  return WithDefaults(specs, given);
+}
+
+absl::Status Kwargs::Validate(absl::string_view env_id, const std::vector<KwargSpec>& specs,
+                              const Struct& given, ArgumentKind kind) {
   for (const auto& [given_name, value] : given) {
     const std::string& name = given_name;  // Clang 14 lambdas cannot capture bindings.
     auto spec = std::find_if(specs.begin(), specs.end(),
@@ -87,21 +105,34 @@ absl::StatusOr<Kwargs> Kwargs::Parse(absl::string_view env_id, const std::vector
       std::vector<std::string> known;
       for (const KwargSpec& s : specs) known.push_back(s.name);
       return absl::InvalidArgumentError(absl::StrCat(
-          env_id, ": unknown kwarg '", name,
-          "'; accepted kwargs: ", known.empty() ? "none" : absl::StrJoin(known, ", ")));
+          env_id, ": unknown ", Noun(kind), " '", name, "'; ",
+          known.empty()
+              ? absl::StrCat(env_id, " takes no ", Noun(kind), "s")
+              : absl::StrCat("accepted ", Noun(kind), "s: ", absl::StrJoin(known, ", "))));
     }
-    if (value.is_null()) continue;  // None in Python: take the default, as keyword args do.
-    if (absl::Status s = CheckValue(env_id, *spec, value); !s.ok()) return s;
-    kwargs.values_[name] = value;
-    kwargs.given_.push_back(name);
+    if (value.is_null() && kind == ArgumentKind::kKwarg) continue;
+    RETURN_IF_ERROR(CheckValue(env_id, kind, *spec, value));
   }
-  for (const KwargSpec& spec : specs) kwargs.values_.emplace(spec.name, spec.default_value);
+  return absl::OkStatus();
+}
+
+Kwargs Kwargs::WithDefaults(const std::vector<KwargSpec>& specs, const Struct& given) {
+  Kwargs kwargs;
+  for (const KwargSpec& spec : specs) {
+    auto it = given.find(spec.name);
+    if (it == given.end() || it->second.is_null()) {
+      kwargs.values_.emplace(spec.name, spec.default_value);
+      continue;
+    }
+    kwargs.values_.emplace(spec.name, it->second);
+    kwargs.given_.push_back(spec.name);
+  }
   return kwargs;
 }
 
 const Value& Kwargs::Get(absl::string_view name) const {
   auto it = values_.find(std::string(name));
-  assert(it != values_.end() && "kwarg not declared by the environment");
+  assert(it != values_.end() && "key not declared by the environment");
   return it->second;
 }
 

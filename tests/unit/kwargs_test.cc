@@ -84,5 +84,53 @@ TEST(KwargsTest, ValuesOutOfRangeOrChoiceAreRefused) {
   EXPECT_THAT(ErrorOf({{"reward", std::numeric_limits<double>::quiet_NaN()}}), HasSubstr("finite"));
 }
 
+TEST(KwargsTest, ResetOptionsAreCheckedAsKwargsAreAndSaySo) {
+  auto error_of = [](const Struct& given) {
+    const absl::Status status =
+        Kwargs::Validate("Test-v0", Specs(), given, ArgumentKind::kResetOption);
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+    return std::string(status.message());
+  };
+  EXPECT_THAT(error_of({{"lo", 0}}), HasSubstr("Test-v0: unknown reset option 'lo'; accepted "
+                                               "reset options: slippery, size, reward"));
+  EXPECT_THAT(error_of({{"size", 2.5}}), HasSubstr("Test-v0: reset option 'size' must be a int"));
+  EXPECT_THAT(error_of({{"reward", 11.0}}),
+              HasSubstr("Test-v0: reset option 'reward' must be in [-10, 10], got 11"));
+  EXPECT_THAT(error_of({{"preset", "c"}}), HasSubstr("reset option 'preset' must be one of a, b"));
+  EXPECT_THAT(error_of({{"probs", List{0.5, std::numeric_limits<double>::infinity()}}}),
+              HasSubstr("reset option 'probs' must be a finite number"));
+  // Gymnasium's float(None) refuses a null option, where a null kwarg takes the default.
+  EXPECT_THAT(error_of({{"reward", Value()}}),
+              HasSubstr("reset option 'reward' must be a double, got null (null)"));
+  EXPECT_TRUE(Kwargs::Validate("Test-v0", Specs(), {{"reward", 2.0}, {"size", 3}},
+                               ArgumentKind::kResetOption)
+                  .ok());
+}
+
+TEST(KwargsTest, AnIdThatDeclaresNoneSaysSo) {
+  EXPECT_THAT(
+      std::string(
+          Kwargs::Validate("Test-v0", {}, {{"x", 1}}, ArgumentKind::kResetOption).message()),
+      HasSubstr("Test-v0: unknown reset option 'x'; Test-v0 takes no reset options"));
+  EXPECT_THAT(std::string(Kwargs::Parse("Test-v0", {}, {{"x", 1}}).status().message()),
+              HasSubstr("Test-v0: unknown kwarg 'x'; Test-v0 takes no kwargs"));
+}
+
+TEST(KwargsTest, WithDefaultsReadsValidatedValuesAsParseDoes) {
+  const Struct given = {{"size", 7}, {"reward", Value()}, {"probs", List{0.5, 0.5}}};
+  const Kwargs kwargs = Kwargs::WithDefaults(Specs(), given);
+  const absl::StatusOr<Kwargs> parsed = Kwargs::Parse("Test-v0", Specs(), given);
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_EQ(kwargs.values(), parsed->values());
+  EXPECT_EQ(kwargs.GetInt("size"), 7);
+  EXPECT_TRUE(kwargs.WasGiven("size"));
+  EXPECT_EQ(kwargs.GetDouble("reward"), -1.0);
+  EXPECT_FALSE(kwargs.WasGiven("reward"));
+  EXPECT_EQ(kwargs.GetDoubleList("probs"), (std::vector<double>{0.5, 0.5}));
+  EXPECT_EQ(kwargs.GetString("preset"), "a");
+  // Keys the specs do not declare are left out.
+  EXPECT_EQ(Kwargs::WithDefaults(Specs(), {{"other", 1}}).values().count("other"), 0u);
+}
+
 }  // namespace
 }  // namespace gymrpc::envs
