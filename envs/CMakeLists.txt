@@ -1,5 +1,6 @@
 # Pure C++ environments: no gRPC or protobuf in here.
 add_library(gymrpc_envs
+  env.cc
   kwargs.cc
   order_enforcing.cc
   registry.cc

@@ -5,16 +5,22 @@
 
 #include <cstdint>
 #include <optional>
-#include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "common/env_spec.h"
 #include "common/gym_types.h"
 #include "common/rng.h"
 #include "common/space.h"
 #include "common/value.h"
+#include "envs/kwargs.h"
 
 namespace gymrpc::envs {
 
+// A raw environment may assume what the OrderEnforcing wrapper that Registry::Make puts around it
+// checks: reset options valid against the spec, Step and Render only after a Reset, an action
+// inside action_space(), Render only when made with a render mode.
 class Env {
  public:
   virtual ~Env() = default;
@@ -24,38 +30,44 @@ class Env {
 
   // Starts an episode. A seed reseeds the environment's generator, so the same seed gives the
   // same episode bit for bit; without one the generator goes on from where it was. `options`
-  // are the environment's reset options (InvalidArgument for ones it does not know).
+  // are the reset options the environment's spec declares.
   virtual absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed,
                                             const Struct& options) = 0;
 
-  // Advances one step. A raw environment may assume a Reset came first and that `action` is in
-  // action_space(); the OrderEnforcing wrapper that Registry::Make puts around it checks both.
+  // Advances one step.
   virtual absl::StatusOr<StepResult> Step(const Tensor& action) = 0;
 
-  // Draws the current state in the render mode chosen when the environment was made.
+  // Draws the current state in the render mode the environment was made with (every
+  // environment declares one, so it need not be told which).
   virtual absl::StatusOr<RenderFrame> Render() = 0;
 
   // Gymnasium's env.unwrapped.P for environments with a finite, known model; nullptr otherwise.
   virtual const TransitionModel* transition_model() const { return nullptr; }
 };
 
-// The part every concrete environment shares: the render mode and a seeded generator that
-// follows Gymnasium's rule (seeded from entropy until the first Reset with a seed).
+// The part every concrete environment shares: a generator that follows Gymnasium's rule (seeded
+// from entropy until the first Reset with a seed) and Reset's order. Reset reads the options with
+// their declared defaults, lets the environment refuse a combination of them, and only then
+// reseeds and starts the episode, so a refused Reset changes nothing.
 class EnvBase : public Env {
+ public:
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) final;
+
  protected:
-  explicit EnvBase(std::string render_mode)
-      : render_mode_(std::move(render_mode)), rng_(Rng::FromEntropy()) {}
+  // `reset_options` are the spec's; their defaults fill in what a Reset leaves out.
+  explicit EnvBase(std::vector<KwargSpec> reset_options = {})
+      : reset_options_(std::move(reset_options)), rng_(Rng::FromEntropy()) {}
 
-  // Call in Reset once the options are known to be valid, so a refused Reset changes nothing.
-  void SeedIfGiven(std::optional<uint64_t> seed) {
-    if (seed.has_value()) rng_ = Rng(*seed);
-  }
+  // InvalidArgument for options that are each valid but not together, or not with this
+  // environment's kwargs (CartPole's low above high). None by default.
+  virtual absl::Status CheckResetOptions(const Kwargs& options) const;
+  // Draws the start state from rng(), reseeded already, and returns the first observation.
+  virtual ResetResult StartEpisode(const Kwargs& options) = 0;
 
-  const std::string& render_mode() const { return render_mode_; }
   Rng& rng() { return rng_; }
 
  private:
-  std::string render_mode_;
+  std::vector<KwargSpec> reset_options_;
   Rng rng_;
 };
 

@@ -19,15 +19,16 @@
 
 namespace gymrpc::envs {
 
-// Builds the raw environment from validated kwargs; `render_mode` is "" or one of the spec's
-// render modes. Returns InvalidArgument for kwargs that are well-typed but inconsistent.
-using EnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(
-    const Kwargs& kwargs, const std::string& render_mode)>;
+// Builds the raw environment from validated kwargs. Returns InvalidArgument for kwargs that are
+// each valid but not together. The render mode is not passed: the registry checks it against
+// the spec, OrderEnforcing refuses Render without one, and a spec declares at most one, so the
+// environment always draws in that one.
+using EnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(const Kwargs& kwargs)>;
 
 class Registry {
  public:
   // AlreadyExists for an id registered twice, InvalidArgument for an id not of the form
-  // "Name-vN".
+  // "Name-vN" or a spec that declares more than one render mode.
   absl::Status Register(EnvSpec spec, EnvFactory factory);
 
   // Every spec, ordered by id.
@@ -37,8 +38,8 @@ class Registry {
 
   // Makes `id` as gymnasium.make does: validates the kwargs and the render mode, builds the
   // environment and wraps it in the time limit (the spec's, or `max_episode_steps` when given)
-  // and in OrderEnforcing (reset before step, no step after the end, actions checked against
-  // the action space).
+  // and in OrderEnforcing (reset before step, no step after the end, reset options checked
+  // against the spec's and actions against the action space).
   absl::StatusOr<std::unique_ptr<Env>> Make(absl::string_view id, const Struct& kwargs = {},
                                             const std::string& render_mode = "",
                                             std::optional<int> max_episode_steps = {}) const;

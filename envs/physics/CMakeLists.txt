@@ -3,12 +3,14 @@
 add_library(gymrpc_physics
   bullet_world.cc
   cart_pole.cc
+  cart_pole_render.cc
   cart_target.cc
   elevator.cc
   elevator_model.cc
   elevator_render.cc
   floor_schedule.cc
   pendulum.cc
+  pendulum_render.cc
   pendulum_cart.cc
   pendulum_cart_config.cc
   pendulum_cart_model.cc

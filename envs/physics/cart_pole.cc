@@ -8,7 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "envs/physics/bullet_world.h"
-#include "envs/render/canvas.h"
+#include "envs/physics/cart_pole_render.h"
 
 namespace gymrpc::envs {
 namespace {
@@ -26,18 +26,6 @@ constexpr double kDefaultLow = -0.05;
 constexpr double kDefaultHigh = 0.05;
 constexpr int kCart = 0;
 constexpr int kPole = 1;
-
-// Gymnasium's frame: 600x400 pixels showing x in [-2.4, 2.4] at 125 pixels per metre; the
-// track 100 pixels above the bottom edge; a 50x30 cart, a 10-pixel-wide pole drawn from 7.5
-// pixels above the cart's centre.
-constexpr int kWidth = 600;
-constexpr int kHeight = 400;
-constexpr double kScale = kWidth / (2 * kXThreshold);
-constexpr double kTrackY = 100.0;
-constexpr double kCartWidth = 50.0;
-constexpr double kCartHeight = 30.0;
-constexpr double kPoleWidth = 10.0;
-constexpr double kAxleOffset = kCartHeight / 4.0;
 
 // The cart on a prismatic joint along world x, the pole a uniform rod of length
 // 2 * kHalfLength on a revolute joint about world y at the cart's centre. A positive joint angle
@@ -63,28 +51,6 @@ btMultiBody* AddCartPole(BulletWorld& world) {
   return world.AddMultiBody(std::move(body));
 }
 
-// Gymnasium's maybe_parse_reset_bounds, refusing unknown options as well.
-absl::StatusOr<std::pair<double, double>> ParseResetBounds(const Struct& options) {
-  double low = kDefaultLow;
-  double high = kDefaultHigh;
-  for (const auto& [name, value] : options) {
-    if (name != "low" && name != "high") {
-      return absl::InvalidArgumentError(
-          absl::StrCat(kId, ": unknown reset option '", name, "'; accepted options: low, high"));
-    }
-    if (!value.is_number() || !std::isfinite(value.number_value())) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          kId, ": reset option '", name, "' must be a finite number, got ", value.DebugString()));
-    }
-    (name == "low" ? low : high) = value.number_value();
-  }
-  if (low > high) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(kId, ": reset option low (", low, ") must not exceed high (", high, ")"));
-  }
-  return std::pair{low, high};
-}
-
 Tensor Observation(const CartPoleState& s) {
   return Tensor(DType::kFloat32, {4},
                 std::vector<float>{static_cast<float>(s.x), static_cast<float>(s.x_dot),
@@ -93,17 +59,14 @@ Tensor Observation(const CartPoleState& s) {
 
 Space ObservationSpace() {
   const double f32_max = std::numeric_limits<float>::max();
-  const std::vector<double> high = {2 * kXThreshold, f32_max, 2 * kThetaThreshold, f32_max};
-  std::vector<double> low;
-  for (double h : high) low.push_back(-h);
-  return Space::Box(low, high, {4});
+  return Space::Box({-2 * kXThreshold, -f32_max, -2 * kThetaThreshold, -f32_max},
+                    {2 * kXThreshold, f32_max, 2 * kThetaThreshold, f32_max}, {4});
 }
 
 }  // namespace
 
-CartPoleEnv::CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward,
-                         std::string render_mode)
-    : EnvBase(std::move(render_mode)),
+CartPoleEnv::CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward)
+    : EnvBase(CartPoleSpec().reset_options),
       integrator_(integrator),
       continuous_(continuous),
       sutton_barto_reward_(sutton_barto_reward),
@@ -125,15 +88,18 @@ void CartPoleEnv::set_state(const CartPoleState& s) {
   body_->setJointVel(kCart, s.x_dot);
   body_->setJointPos(kPole, s.theta);
   body_->setJointVel(kPole, s.theta_dot);
-  has_state_ = true;
 }
 
-absl::StatusOr<ResetResult> CartPoleEnv::Reset(std::optional<uint64_t> seed,
-                                               const Struct& options) {
-  absl::StatusOr<std::pair<double, double>> bounds = ParseResetBounds(options);
-  if (!bounds.ok()) return bounds.status();
-  SeedIfGiven(seed);
-  const auto [low, high] = *bounds;
+absl::Status CartPoleEnv::CheckResetOptions(const Kwargs& options) const {
+  if (options.GetDouble("low") <= options.GetDouble("high")) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(kId, ": reset option low (", options.GetDouble("low"),
+                   ") must not exceed high (", options.GetDouble("high"), ")"));
+}
+
+ResetResult CartPoleEnv::StartEpisode(const Kwargs& options) {
+  const double low = options.GetDouble("low");
+  const double high = options.GetDouble("high");
   // Four draws in Gymnasium's order (numpy's uniform of size 4).
   CartPoleState s;
   s.x = rng().Uniform(low, high);
@@ -178,44 +144,7 @@ absl::StatusOr<StepResult> CartPoleEnv::Step(const Tensor& action) {
   return StepResult{Observation(after), reward, terminated, false, {}};
 }
 
-absl::StatusOr<RenderFrame> CartPoleEnv::Render() {
-  if (render_mode() != "rgb_array") {
-    return absl::FailedPreconditionError(
-        absl::StrCat(kId, ": render() needs render_mode \"rgb_array\" at make time"));
-  }
-  if (!has_state_) {
-    return absl::FailedPreconditionError(
-        absl::StrCat(kId, ": render() before reset(): there is no state to draw"));
-  }
-  const CartPoleState s = state();
-  Canvas canvas(kWidth, kHeight, Color{255, 255, 255});
-  // Gymnasium draws with y up from the bottom edge and flips; canvas y = kHeight - that y.
-  auto at = [](double x, double y_up) { return Point{x, kHeight - y_up}; };
-  const double cart_x = s.x * kScale + kWidth / 2.0;
-  canvas.FillRect(at(cart_x - kCartWidth / 2, kTrackY - kCartHeight / 2),
-                  at(cart_x + kCartWidth / 2, kTrackY + kCartHeight / 2), Color{0, 0, 0});
-
-  // The pole's rectangle in its own frame (along +y up), turned by theta clockwise on screen.
-  const double pole_length = kScale * 2 * kHalfLength;
-  const double c = std::cos(s.theta);
-  const double sn = std::sin(s.theta);
-  const double axle_y = kTrackY + kAxleOffset;
-  std::vector<Point> pole;
-  for (auto [u, v] : {std::pair{-kPoleWidth / 2, -kPoleWidth / 2},
-                      {-kPoleWidth / 2, pole_length - kPoleWidth / 2},
-                      {kPoleWidth / 2, pole_length - kPoleWidth / 2},
-                      {kPoleWidth / 2, -kPoleWidth / 2}}) {
-    pole.push_back(at(cart_x + u * c + v * sn, axle_y - u * sn + v * c));
-  }
-  canvas.FillPolygon(pole, Color{202, 152, 101});
-  // Gymnasium truncates the axle's centre and radius to whole pixels (the centre of pixel
-  // (i, j) is at (i + 0.5, j + 0.5)).
-  canvas.FillCircle(at(std::trunc(cart_x) + 0.5, std::trunc(axle_y) + 0.5),
-                    std::trunc(kPoleWidth / 2), Color{129, 132, 203});
-  // The track: the one-pixel row at y = kTrackY, across the frame.
-  canvas.FillRect(at(0, kTrackY), at(kWidth, kTrackY + 1), Color{0, 0, 0});
-  return RenderFrame(canvas.ToTensor());
-}
+absl::StatusOr<RenderFrame> CartPoleEnv::Render() { return RenderFrame(RenderCartPole(state())); }
 
 EnvSpec CartPoleSpec() {
   return EnvSpec{
@@ -230,46 +159,42 @@ EnvSpec CartPoleSpec() {
       .max_episode_steps = 500,
       .reward_threshold = 475.0,
       .render_modes = {"rgb_array"},
-      .kwargs =
-          {
-              {.name = "kinematics_integrator",
-               .type = KwargType::kString,
-               .default_value = Value("euler"),
-               .description = "Gymnasium's integrator: \"euler\" (positions advance with the "
-                              "velocities before the step) or \"semi-implicit euler\" "
-                              "(velocities first, then positions with them)",
-               .choices = {"euler", "semi-implicit euler"}},
-              {.name = "continuous",
-               .type = KwargType::kBool,
-               .default_value = Value(false),
-               .description = "actions are Box(-1, 1, (1,)) and push with 10 N times the action "
-                              "instead of Discrete(2)"},
-              {.name = "sutton_barto_reward",
-               .type = KwargType::kBool,
-               .default_value = Value(false),
-               .description = "Gymnasium 1.0's option: reward 0 per step and -1 on the "
-                              "terminating step, instead of +1 per step"},
-          },
+      .kwargs = {{.name = "kinematics_integrator",
+                  .type = KwargType::kString,
+                  .default_value = Value("euler"),
+                  .description = "Gymnasium's integrator: \"euler\" (positions advance with the "
+                                 "velocities before the step) or \"semi-implicit euler\" "
+                                 "(velocities first, then positions with them)",
+                  .choices = {"euler", "semi-implicit euler"}},
+                 {.name = "continuous",
+                  .type = KwargType::kBool,
+                  .default_value = Value(false),
+                  .description = "actions are Box(-1, 1, (1,)) and push with 10 N times the action "
+                                 "instead of Discrete(2)"},
+                 {.name = "sutton_barto_reward",
+                  .type = KwargType::kBool,
+                  .default_value = Value(false),
+                  .description = "Gymnasium 1.0's option: reward 0 per step and -1 on the "
+                                 "terminating step, instead of +1 per step"}},
+      // Gymnasium's maybe_parse_reset_bounds.
+      .reset_options = {{.name = "low",
+                         .type = KwargType::kDouble,
+                         .default_value = Value(kDefaultLow),
+                         .description = "lower bound of the four uniform start values; at most "
+                                        "high"},
+                        {.name = "high",
+                         .type = KwargType::kDouble,
+                         .default_value = Value(kDefaultHigh),
+                         .description = "upper bound of the four uniform start values"}},
   };
 }
 
-absl::StatusOr<std::unique_ptr<Env>> MakeCartPole(const Kwargs& kwargs,
-                                                  const std::string& render_mode) {
-  if (!render_mode.empty() && render_mode != "rgb_array") {
-    return absl::InvalidArgumentError(absl::StrCat(
-        kId, ": render_mode must be \"rgb_array\" or none, got \"", render_mode, "\""));
-  }
-  const std::string& name = kwargs.GetString("kinematics_integrator");
-  if (name != "euler" && name != "semi-implicit euler") {
-    return absl::InvalidArgumentError(absl::StrCat(
-        kId, ": kwarg 'kinematics_integrator' must be one of euler, semi-implicit euler; got \"",
-        name, "\""));
-  }
-  const CartPoleIntegrator integrator =
-      name == "euler" ? CartPoleIntegrator::kEuler : CartPoleIntegrator::kSemiImplicitEuler;
-  std::unique_ptr<Env> env = std::make_unique<CartPoleEnv>(
-      integrator, kwargs.GetBool("continuous"), kwargs.GetBool("sutton_barto_reward"), render_mode);
-  return env;
+absl::StatusOr<std::unique_ptr<Env>> MakeCartPole(const Kwargs& kwargs) {
+  const CartPoleIntegrator integrator = kwargs.GetString("kinematics_integrator") == "euler"
+                                            ? CartPoleIntegrator::kEuler
+                                            : CartPoleIntegrator::kSemiImplicitEuler;
+  return std::make_unique<CartPoleEnv>(integrator, kwargs.GetBool("continuous"),
+                                       kwargs.GetBool("sutton_barto_reward"));
 }
 
 }  // namespace gymrpc::envs

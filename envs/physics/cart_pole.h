@@ -74,8 +74,7 @@ namespace gymrpc::envs {
 class BulletWorld;
 
 EnvSpec CartPoleSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakeCartPole(const Kwargs& kwargs,
-                                                  const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakeCartPole(const Kwargs& kwargs);
 
 // Gymnasium's self.state, in its order.
 struct CartPoleState {
@@ -89,13 +88,11 @@ enum class CartPoleIntegrator { kEuler, kSemiImplicitEuler };
 
 class CartPoleEnv final : public EnvBase {
  public:
-  CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward,
-              std::string render_mode);
+  CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward);
   ~CartPoleEnv() override;
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
@@ -106,6 +103,9 @@ class CartPoleEnv final : public EnvBase {
   void set_state(const CartPoleState& state);
 
  private:
+  absl::Status CheckResetOptions(const Kwargs& options) const override;
+  ResetResult StartEpisode(const Kwargs& options) override;
+
   CartPoleIntegrator integrator_;
   bool continuous_;
   bool sutton_barto_reward_;
@@ -113,7 +113,6 @@ class CartPoleEnv final : public EnvBase {
   Space action_space_;
   std::unique_ptr<BulletWorld> world_;
   btMultiBody* body_ = nullptr;  // Owned by world_. Link 0 the cart, link 1 the pole.
-  bool has_state_ = false;       // Whether a Reset (or set_state) has given a state to draw.
   bool terminated_ = false;      // Gymnasium's steps_beyond_terminated is not None.
 };
 

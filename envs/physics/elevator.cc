@@ -55,8 +55,8 @@ Space ActionSpace(const ElevatorConfig& config) {
 
 }  // namespace
 
-ElevatorEnv::ElevatorEnv(ElevatorConfig config, std::string render_mode)
-    : EnvBase(std::move(render_mode)),
+ElevatorEnv::ElevatorEnv(ElevatorConfig config)
+    : EnvBase(ElevatorSpec().reset_options),
       config_(std::move(config)),
       drive_(DriveTrainFor(config_)),
       schedule_(config_.floors, config_.floor_height, config_.dwell_time, config_.setpoint_speed,
@@ -69,24 +69,20 @@ std::string ElevatorEnv::id() const {
   return config_.torque_levels.empty() ? kContinuousId : kDiscreteId;
 }
 
-absl::StatusOr<ResetResult> ElevatorEnv::Reset(std::optional<uint64_t> seed,
-                                               const Struct& options) {
-  std::optional<int> initial;
-  for (const auto& [name, value] : options) {
-    if (name != "passengers") {
-      return absl::InvalidArgumentError(absl::StrCat(id(), ": unknown reset option '", name,
-                                                     "'; the only reset option is 'passengers'"));
-    }
-    const bool whole = value.is_number() && std::isfinite(value.number_value()) &&
-                       value.number_value() == std::trunc(value.number_value());
-    if (!whole || value.number_value() < 0 || value.number_value() > config_.capacity) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(id(), ": reset option 'passengers' must be an integer in [0, ",
-                       config_.capacity, "] (the capacity), got ", value.DebugString()));
-    }
-    initial = static_cast<int>(value.number_value());
+absl::Status ElevatorEnv::CheckResetOptions(const Kwargs& options) const {
+  if (!options.WasGiven("passengers") || options.GetInt("passengers") <= config_.capacity) {
+    return absl::OkStatus();
   }
-  SeedIfGiven(seed);
+  return absl::InvalidArgumentError(
+      absl::StrCat(id(), ": reset option 'passengers' must be an integer in [0, ", config_.capacity,
+                   "] (the capacity), got ", options.GetInt("passengers")));
+}
+
+ResetResult ElevatorEnv::StartEpisode(const Kwargs& options) {
+  const std::optional<int> initial =
+      options.WasGiven("passengers")
+          ? std::optional<int>(static_cast<int>(options.GetInt("passengers")))
+          : std::nullopt;
   passengers_.emplace(static_cast<int>(config_.floors.size()), config_.capacity, initial, rng());
   model_ = std::make_unique<ElevatorModel>(drive_, schedule_.Height(0), LoadAt(0.0));
   // The drive weighs the load before the brake lifts and pre-torques with what holds it, as
@@ -171,14 +167,6 @@ Struct ElevatorEnv::Info(double pid_torque, double torque) const {
 }
 
 absl::StatusOr<RenderFrame> ElevatorEnv::Render() {
-  if (render_mode() != "rgb_array") {
-    return absl::FailedPreconditionError(
-        absl::StrCat(id(), ": render() needs render_mode \"rgb_array\" at make time"));
-  }
-  if (model_ == nullptr) {
-    return absl::FailedPreconditionError(
-        absl::StrCat(id(), ": render() before reset(): there is no state to draw"));
-  }
   ElevatorScene scene;
   scene.floor_heights.reserve(config_.floors.size());
   for (double floor : config_.floors) scene.floor_heights.push_back(floor * config_.floor_height);
@@ -285,16 +273,17 @@ EnvSpec Spec(bool discrete) {
       .reward_threshold = std::nullopt,
       .render_modes = {"rgb_array"},
       .kwargs = ElevatorKwargs(discrete),
+      .reset_options = {{.name = "passengers",
+                         .type = KwargType::kInt,
+                         .default_value = Value(),
+                         .description = "passengers aboard at the start, in [0, capacity], "
+                                        "instead of a uniform draw",
+                         .min = 0.0}},
   };
 }
 
-absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, const std::string& render_mode,
-                                          bool discrete) {
+absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, bool discrete) {
   const char* id = discrete ? kDiscreteId : kContinuousId;
-  if (!render_mode.empty() && render_mode != "rgb_array") {
-    return absl::InvalidArgumentError(
-        absl::StrCat(id, ": render_mode must be \"rgb_array\" or none, got \"", render_mode, "\""));
-  }
   ElevatorConfig config;
   const std::string& mode = kwargs.GetString("mode");
   config.mode = mode == "pid"        ? ElevatorMode::kPid
@@ -345,8 +334,7 @@ absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, const std::strin
     const int k = static_cast<int>(whole);
     for (int i = -k; i <= k; ++i) config.torque_levels.push_back(config.action_limit * i / k);
   }
-  std::unique_ptr<Env> env = std::make_unique<ElevatorEnv>(std::move(config), render_mode);
-  return env;
+  return std::make_unique<ElevatorEnv>(std::move(config));
 }
 
 }  // namespace
@@ -354,14 +342,12 @@ absl::StatusOr<std::unique_ptr<Env>> Make(const Kwargs& kwargs, const std::strin
 EnvSpec ElevatorSpec() { return Spec(/*discrete=*/false); }
 EnvSpec ElevatorDiscreteSpec() { return Spec(/*discrete=*/true); }
 
-absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs,
-                                                  const std::string& render_mode) {
-  return Make(kwargs, render_mode, /*discrete=*/false);
+absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs) {
+  return Make(kwargs, /*discrete=*/false);
 }
 
-absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs,
-                                                          const std::string& render_mode) {
-  return Make(kwargs, render_mode, /*discrete=*/true);
+absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs) {
+  return Make(kwargs, /*discrete=*/true);
 }
 
 }  // namespace gymrpc::envs

@@ -138,10 +138,8 @@ namespace gymrpc::envs {
 
 EnvSpec ElevatorSpec();
 EnvSpec ElevatorDiscreteSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs,
-                                                  const std::string& render_mode);
-absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs,
-                                                          const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs);
+absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs);
 
 enum class ElevatorMode { kAgent, kPid, kResidual };
 
@@ -174,11 +172,10 @@ class ElevatorEnv final : public EnvBase {
   static constexpr double kControlPeriod = 0.1;  // s, the thesis' communication_time.
   static constexpr double kMaxTorque = 50.0;     // N m.
 
-  ElevatorEnv(ElevatorConfig config, std::string render_mode);
+  explicit ElevatorEnv(ElevatorConfig config);
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
@@ -191,6 +188,8 @@ class ElevatorEnv final : public EnvBase {
   const ElevatorModel& model() const { return *model_; }
 
  private:
+  absl::Status CheckResetOptions(const Kwargs& options) const override;
+  ResetResult StartEpisode(const Kwargs& options) override;
   std::string id() const;
   double LoadAt(double time) const;  // kg aboard at `time` (s since reset).
   // The motor torque that holds the car still with `load` kg aboard.

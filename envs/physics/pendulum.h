@@ -67,8 +67,7 @@ namespace gymrpc::envs {
 class BulletWorld;
 
 EnvSpec PendulumSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakePendulum(const Kwargs& kwargs,
-                                                  const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakePendulum(const Kwargs& kwargs);
 
 // Gymnasium's self.state, in its order.
 struct PendulumState {
@@ -81,12 +80,11 @@ double PendulumAngleNormalize(double x);
 
 class PendulumEnv final : public EnvBase {
  public:
-  PendulumEnv(double g, std::string render_mode);
+  explicit PendulumEnv(double g);
   ~PendulumEnv() override;
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
@@ -97,11 +95,12 @@ class PendulumEnv final : public EnvBase {
   void set_state(const PendulumState& state);
 
  private:
+  ResetResult StartEpisode(const Kwargs& options) override;
+
   Space observation_space_;
   Space action_space_;
   std::unique_ptr<BulletWorld> world_;
   btMultiBody* body_ = nullptr;   // Owned by world_. Link 0 the rod.
-  bool has_state_ = false;        // Whether a Reset (or set_state) has given a state to draw.
   std::optional<double> last_u_;  // The last torque, for rendering; none since Reset.
 };
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
 #include "envs/render/canvas.h"
 
 namespace gymrpc::envs {
@@ -36,19 +36,10 @@ Struct Info(double pid_force, double applied_force, double target, double angle_
           {"disturbance", Value(disturbance)}};
 }
 
-absl::StatusOr<double> NumberOption(const Struct& options, const std::string& name) {
-  const Value& v = options.at(name);
-  if (!v.is_number() || !std::isfinite(v.number_value())) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        kId, ": reset option '", name, "' must be a finite number, got ", v.DebugString()));
-  }
-  return v.number_value();
-}
-
 }  // namespace
 
-PendulumCartEnv::PendulumCartEnv(const PendulumCartConfig& config, std::string render_mode)
-    : EnvBase(std::move(render_mode)),
+PendulumCartEnv::PendulumCartEnv(const PendulumCartConfig& config)
+    : EnvBase(PendulumCartSpec().reset_options),
       config_(config),
       observation_space_(ObservationSpace(config.rail_length)),
       action_space_(Space::Box(-config.max_force, config.max_force, {1})),
@@ -85,37 +76,27 @@ double PendulumCartEnv::Reward(const PendulumCartState& s, const Target& target,
   return reward;
 }
 
-absl::StatusOr<ResetResult> PendulumCartEnv::Reset(std::optional<uint64_t> seed,
-                                                   const Struct& options) {
-  std::optional<double> initial_angle;
-  std::optional<double> initial_angular_velocity;
-  for (const auto& [name, value] : options) {
-    if (name == "initial_angle") {
-      auto angle = NumberOption(options, name);
-      if (!angle.ok()) return angle.status();
-      if (std::abs(*angle) >= config_.angle_limit) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            kId, ": reset option 'initial_angle' must be inside (-angle_limit, angle_limit) = (",
-            -config_.angle_limit, ", ", config_.angle_limit, "), got ", *angle));
-      }
-      initial_angle = *angle;
-    } else if (name == "initial_angular_velocity") {
-      auto velocity = NumberOption(options, name);
-      if (!velocity.ok()) return velocity.status();
-      initial_angular_velocity = *velocity;
-    } else {
-      return absl::InvalidArgumentError(
-          absl::StrCat(kId, ": unknown reset option '", name,
-                       "'; accepted: initial_angle, initial_angular_velocity"));
-    }
+absl::Status PendulumCartEnv::CheckResetOptions(const Kwargs& options) const {
+  if (!options.WasGiven("initial_angle") ||
+      std::abs(options.GetDouble("initial_angle")) < config_.angle_limit) {
+    return absl::OkStatus();
   }
-  SeedIfGiven(seed);
+  return absl::InvalidArgumentError(absl::StrCat(
+      kId, ": reset option 'initial_angle' must be inside (-angle_limit, angle_limit) = (",
+      -config_.angle_limit, ", ", config_.angle_limit, "), got ",
+      options.GetDouble("initial_angle")));
+}
+
+ResetResult PendulumCartEnv::StartEpisode(const Kwargs& options) {
   const double range = config_.initial_angle_range;
   PendulumCartState s;
   s.theta = rng().Uniform(-range, range);
   s.theta_dot = rng().Uniform(-range, range);
-  if (initial_angle) s.theta = *initial_angle;
-  if (initial_angular_velocity) s.theta_dot = *initial_angular_velocity;
+  // The options replace the drawn values, which are still drawn so the pushes stay the seed's.
+  if (options.WasGiven("initial_angle")) s.theta = options.GetDouble("initial_angle");
+  if (options.WasGiven("initial_angular_velocity")) {
+    s.theta_dot = options.GetDouble("initial_angular_velocity");
+  }
   const Target target = trajectory_.At(0.0);
   s.x = target.position;
   model_.SetState(s);
@@ -150,10 +131,6 @@ absl::StatusOr<StepResult> PendulumCartEnv::Step(const Tensor& action) {
 }
 
 absl::StatusOr<RenderFrame> PendulumCartEnv::Render() {
-  if (render_mode() != "rgb_array") {
-    return absl::FailedPreconditionError(
-        absl::StrCat(kId, ": render() needs render_mode \"rgb_array\" at make time"));
-  }
   const PendulumCartState s = model_.State();
   const double half = config_.rail_length / 2;
   const double length = config_.physics.pole_length;
@@ -205,19 +182,24 @@ EnvSpec PendulumCartSpec() {
       .reward_threshold = std::nullopt,
       .render_modes = {"rgb_array"},
       .kwargs = PendulumCartKwargs(),
+      .reset_options =
+          {
+              {.name = "initial_angle",
+               .type = KwargType::kDouble,
+               .default_value = Value(),
+               .description = "start pole angle (rad) instead of the drawn one, inside "
+                              "(-angle_limit, angle_limit)"},
+              {.name = "initial_angular_velocity",
+               .type = KwargType::kDouble,
+               .default_value = Value(),
+               .description = "start angular velocity (rad/s) instead of the drawn one"},
+          },
   };
 }
 
-absl::StatusOr<std::unique_ptr<Env>> MakePendulumCart(const Kwargs& kwargs,
-                                                      const std::string& render_mode) {
-  if (!render_mode.empty() && render_mode != "rgb_array") {
-    return absl::InvalidArgumentError(absl::StrCat(
-        kId, ": render_mode must be \"rgb_array\" or none, got \"", render_mode, "\""));
-  }
-  absl::StatusOr<PendulumCartConfig> config = PendulumCartConfigFromKwargs(kwargs);
-  if (!config.ok()) return config.status();
-  std::unique_ptr<Env> env = std::make_unique<PendulumCartEnv>(*config, render_mode);
-  return env;
+absl::StatusOr<std::unique_ptr<Env>> MakePendulumCart(const Kwargs& kwargs) {
+  ASSIGN_OR_RETURN(const PendulumCartConfig config, PendulumCartConfigFromKwargs(kwargs));
+  return std::make_unique<PendulumCartEnv>(config);
 }
 
 }  // namespace gymrpc::envs

@@ -148,18 +148,16 @@
 namespace gymrpc::envs {
 
 EnvSpec PendulumCartSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakePendulumCart(const Kwargs& kwargs,
-                                                      const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakePendulumCart(const Kwargs& kwargs);
 
 class PendulumCartEnv final : public EnvBase {
  public:
   static constexpr double kControlPeriod = 0.02;  // s
 
-  PendulumCartEnv(const PendulumCartConfig& config, std::string render_mode);
+  explicit PendulumCartEnv(const PendulumCartConfig& config);
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
@@ -168,6 +166,8 @@ class PendulumCartEnv final : public EnvBase {
   const PendulumCartConfig& config() const { return config_; }
 
  private:
+  absl::Status CheckResetOptions(const Kwargs& options) const override;
+  ResetResult StartEpisode(const Kwargs& options) override;
   Tensor Observation(const PendulumCartState& s, const Target& target) const;
   double Reward(const PendulumCartState& s, const Target& target, double force,
                 bool terminated) const;

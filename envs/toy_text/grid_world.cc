@@ -172,9 +172,8 @@ absl::StatusOr<Config> ConfigFromKwargs(const Kwargs& kwargs) {
 
 class GridWorld final : public EnvBase {
  public:
-  GridWorld(Config config, std::string render_mode)
-      : EnvBase(std::move(render_mode)),
-        config_(std::move(config)),
+  explicit GridWorld(Config config)
+      : config_(std::move(config)),
         rows_(static_cast<int>(config_.map.size())),
         cols_(static_cast<int>(config_.map.front().size())),
         observation_space_(Space::Discrete(int64_t{rows_} * cols_)),
@@ -186,25 +185,8 @@ class GridWorld final : public EnvBase {
   const Space& action_space() const override { return action_space_; }
   const TransitionModel* transition_model() const override { return &model_; }
 
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override {
-    // Options are checked before seeding so that a refused Reset changes nothing.
-    if (!options.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat(kEnvId, ": unknown reset option '",
-                                                     options.begin()->first,
-                                                     "'; GridWorld-v0 takes no reset options"));
-    }
-    SeedIfGiven(seed);
-    state_ = StartState();
-    last_action_.reset();
-    return ResetResult{Tensor::Scalar(state_), Struct{{"prob", 1.0}}};
-  }
-
   absl::StatusOr<StepResult> Step(const Tensor& action) override {
-    const int64_t a = action.size() == 1 ? action.AsInt64(0) : -1;
-    if (a < 0 || a >= kNumActions) {  // OrderEnforcing checks this; guard the indexing anyway.
-      return absl::InvalidArgumentError(
-          absl::StrCat(kEnvId, ": action must be in {0, 1, 2, 3}, got ", action.DebugString()));
-    }
+    const int64_t a = action.AsInt64(0);
     const std::vector<Transition>& outcomes = model_.outcomes(state_, a);
     // Gymnasium's categorical_sample: argmax(cumsum(probs) > u), 0 when nothing exceeds u.
     const double u = rng().Uniform();
@@ -241,6 +223,12 @@ class GridWorld final : public EnvBase {
   }
 
  private:
+  ResetResult StartEpisode(const Kwargs&) override {
+    state_ = StartState();
+    last_action_.reset();
+    return ResetResult{Tensor::Scalar(state_), Struct{{"prob", 1.0}}};
+  }
+
   int64_t StartState() const { return int64_t{config_.start_row} * cols_ + config_.start_col; }
 
   char Cell(int64_t state) const { return config_.map[state / cols_][state % cols_]; }
@@ -370,10 +358,9 @@ EnvSpec GridWorldSpec() {
   };
 }
 
-absl::StatusOr<std::unique_ptr<Env>> MakeGridWorld(const Kwargs& kwargs,
-                                                   const std::string& render_mode) {
+absl::StatusOr<std::unique_ptr<Env>> MakeGridWorld(const Kwargs& kwargs) {
   ASSIGN_OR_RETURN(Config config, ConfigFromKwargs(kwargs));
-  return std::make_unique<GridWorld>(std::move(config), render_mode);
+  return std::make_unique<GridWorld>(std::move(config));
 }
 
 }  // namespace gymrpc::envs

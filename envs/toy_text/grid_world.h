@@ -87,8 +87,7 @@ EnvSpec GridWorldSpec();
 
 // Builds GridWorld-v0 from kwargs parsed against GridWorldSpec().kwargs; InvalidArgument naming
 // the kwarg for a bad map or slip.
-absl::StatusOr<std::unique_ptr<Env>> MakeGridWorld(const Kwargs& kwargs,
-                                                   const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakeGridWorld(const Kwargs& kwargs);
 
 }  // namespace gymrpc::envs
 

@@ -158,9 +158,8 @@ std::array<int, 6> TaxiActionMask(int64_t observation) {
           s.passenger == kInTaxi && stand >= 0};
 }
 
-TaxiEnv::TaxiEnv(bool is_rainy, bool fickle_passenger, std::string render_mode)
-    : EnvBase(std::move(render_mode)),
-      observation_space_(Space::Discrete(kNumStates)),
+TaxiEnv::TaxiEnv(bool is_rainy, bool fickle_passenger)
+    : observation_space_(Space::Discrete(kNumStates)),
       action_space_(Space::Discrete(kNumActions)),
       model_(kNumStates, kNumActions),
       initial_distribution_(kNumStates, 0.0),
@@ -181,14 +180,7 @@ TaxiEnv::TaxiEnv(bool is_rainy, bool fickle_passenger, std::string render_mode)
   for (double& p : initial_distribution_) p /= total;
 }
 
-absl::StatusOr<ResetResult> TaxiEnv::Reset(std::optional<uint64_t> seed, const Struct& options) {
-  // Refused before reseeding, so a rejected call leaves the generator untouched.
-  if (!options.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("Taxi-v3: unknown reset option '",
-                                                   options.begin()->first,
-                                                   "'; Taxi-v3 takes no reset options"));
-  }
-  SeedIfGiven(seed);
+ResetResult TaxiEnv::StartEpisode(const Kwargs&) {
   state_ = static_cast<int64_t>(CategoricalSample(initial_distribution_, rng()));
   last_action_.reset();
   // Drawn only when fickle, as Gymnasium's `fickle_passenger and random() < 0.3` short-circuits.
@@ -224,10 +216,6 @@ absl::StatusOr<StepResult> TaxiEnv::Step(const Tensor& action_tensor) {
 }
 
 absl::StatusOr<RenderFrame> TaxiEnv::Render() {
-  if (render_mode() != "ansi") {
-    return absl::FailedPreconditionError(
-        "Taxi-v3: render() needs render_mode \"ansi\" at make time");
-  }
   std::vector<std::vector<std::string>> out;
   for (absl::string_view line : kMap) {
     std::vector<std::string>& row = out.emplace_back();
@@ -290,15 +278,8 @@ EnvSpec TaxiSpec() {
   };
 }
 
-absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs,
-                                              const std::string& render_mode) {
-  if (!render_mode.empty() && render_mode != "ansi") {
-    return absl::InvalidArgumentError(
-        absl::StrCat("Taxi-v3: render_mode must be \"ansi\" or none, got \"", render_mode, "\""));
-  }
-  std::unique_ptr<Env> env = std::make_unique<TaxiEnv>(
-      kwargs.GetBool("is_rainy"), kwargs.GetBool("fickle_passenger"), render_mode);
-  return env;
+absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs) {
+  return std::make_unique<TaxiEnv>(kwargs.GetBool("is_rainy"), kwargs.GetBool("fickle_passenger"));
 }
 
 }  // namespace gymrpc::envs

@@ -81,7 +81,7 @@
 namespace gymrpc::envs {
 
 EnvSpec TaxiSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs, const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs);
 
 // A decoded observation: taxi row and column (0-4), passenger (0-3 a stand, 4 in the taxi) and
 // destination (0-3).
@@ -102,11 +102,10 @@ std::array<int, 6> TaxiActionMask(int64_t observation);
 
 class TaxiEnv final : public EnvBase {
  public:
-  TaxiEnv(bool is_rainy, bool fickle_passenger, std::string render_mode);
+  TaxiEnv(bool is_rainy, bool fickle_passenger);
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
   const TransitionModel* transition_model() const override { return &model_; }
@@ -117,6 +116,8 @@ class TaxiEnv final : public EnvBase {
   void set_state(int64_t observation) { state_ = observation; }
 
  private:
+  ResetResult StartEpisode(const Kwargs& options) override;
+
   Space observation_space_;
   Space action_space_;
   TransitionModel model_;

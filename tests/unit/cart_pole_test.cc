@@ -13,21 +13,35 @@
 
 #include "common/rng.h"
 #include "envs/registry.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace gymrpc::envs {
 namespace {
 
+using ::testing::HasSubstr;
+
 constexpr double kThetaThreshold = 12 * 2 * std::numbers::pi / 360;
 
-std::unique_ptr<CartPoleEnv> MakeEnv(const Struct& kwargs = {},
-                                     const std::string& render_mode = "rgb_array") {
+std::unique_ptr<CartPoleEnv> MakeEnv(const Struct& kwargs = {}) {
   absl::StatusOr<Kwargs> parsed = Kwargs::Parse("CartPole-v1", CartPoleSpec().kwargs, kwargs);
   EXPECT_TRUE(parsed.ok()) << parsed.status();
-  absl::StatusOr<std::unique_ptr<Env>> env = MakeCartPole(*parsed, render_mode);
+  absl::StatusOr<std::unique_ptr<Env>> env = MakeCartPole(*parsed);
   EXPECT_TRUE(env.ok()) << env.status();
   EXPECT_NE(dynamic_cast<CartPoleEnv*>(env->get()), nullptr);
   return std::unique_ptr<CartPoleEnv>(static_cast<CartPoleEnv*>(env->release()));
+}
+
+// CartPole-v1 as a user makes it, through the registry and its wrappers.
+std::unique_ptr<Env> MakeRegistered(const std::string& render_mode = "") {
+  static const Registry* registry = [] {
+    auto* r = new Registry;
+    EXPECT_TRUE(r->Register(CartPoleSpec(), MakeCartPole).ok());
+    return r;
+  }();
+  absl::StatusOr<std::unique_ptr<Env>> env = registry->Make("CartPole-v1", {}, render_mode);
+  EXPECT_TRUE(env.ok()) << env.status();
+  return std::move(*env);
 }
 
 ResetResult ResetOrDie(CartPoleEnv& env, std::optional<uint64_t> seed, const Struct& options = {}) {
@@ -120,8 +134,14 @@ TEST(CartPoleTest, KwargsAndRenderModeErrors) {
 
   absl::StatusOr<Kwargs> defaults = Kwargs::Parse("CartPole-v1", specs, {});
   ASSERT_TRUE(defaults.ok());
-  EXPECT_EQ(MakeCartPole(*defaults, "ansi").status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_TRUE(MakeCartPole(*defaults, "").ok());
+  EXPECT_TRUE(MakeCartPole(*defaults).ok());
+
+  Registry registry;
+  ASSERT_TRUE(registry.Register(CartPoleSpec(), MakeCartPole).ok());
+  const absl::Status ansi = registry.Make("CartPole-v1", {}, "ansi").status();
+  EXPECT_EQ(ansi.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(ansi.message(), HasSubstr("CartPole-v1: render_mode 'ansi' is not declared"));
+  EXPECT_THAT(ansi.message(), HasSubstr("declared render modes: rgb_array"));
 }
 
 // The numbers of /usr/bin/python3 -c "import numpy as np;
@@ -169,30 +189,45 @@ TEST(CartPoleTest, ResetOptionsLowAndHigh) {
   EXPECT_EQ(AsArray(env->state()), (std::array<double, 4>{0.01, 0.01, 0.01, 0.01}));
 }
 
+// Refused options change nothing, whether the registry's wrapper refuses them (unknown, of the
+// wrong type, not finite, null) or the environment itself (low above high): the episode and the
+// generator go on as a twin's that was never asked.
 TEST(CartPoleTest, BadResetOptionsAreRefusedAndChangeNothing) {
-  auto env = MakeEnv();
-  const std::vector<Struct> bad = {
-      {{"low", 0.1}, {"high", -0.1}},
-      {{"low", 0.06}},
-      {{"lo", 0.0}},
-      {{"low", "0.1"}},
-      {{"high", std::numeric_limits<double>::infinity()}},
-      {{"low", Value()}},
+  const std::vector<std::pair<Struct, std::string>> bad = {
+      {{{"low", 0.1}, {"high", -0.1}}, "reset option low (0.1) must not exceed high (-0.1)"},
+      {{{"low", 0.06}}, "reset option low (0.06) must not exceed high (0.05)"},
+      {{{"lo", 0.0}}, "unknown reset option 'lo'; accepted reset options: low, high"},
+      {{{"low", "0.1"}}, "reset option 'low' must be a double, got \"0.1\" (string)"},
+      {{{"high", std::numeric_limits<double>::infinity()}},
+       "reset option 'high' must be a finite number, got inf"},
+      {{{"low", Value()}}, "reset option 'low' must be a double, got null"},
   };
-  for (const Struct& options : bad) {
-    ResetOrDie(*env, 5);
-    const CartPoleState before = env->state();
-    absl::StatusOr<ResetResult> r = env->Reset(99, options);
-    ASSERT_FALSE(r.ok()) << Value(options).DebugString();
-    EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_NE(r.status().message().find(options.begin()->first), std::string::npos) << r.status();
-    EXPECT_EQ(AsArray(env->state()), AsArray(before));
-    // Not reseeded: the generator goes on from seed 5's first four draws.
-    ResetOrDie(*env, std::nullopt);
-    Rng rng(5);
-    for (int i = 0; i < 4; ++i) rng.Uniform();
-    EXPECT_EQ(env->state().x, rng.Uniform(-0.05, 0.05));
+  for (const auto& [options, message] : bad) {
+    std::unique_ptr<Env> env = MakeRegistered();
+    std::unique_ptr<Env> twin = MakeRegistered();
+    ASSERT_TRUE(env->Reset(5, {}).ok());
+    ASSERT_TRUE(twin->Reset(5, {}).ok());
+    const absl::Status refused = env->Reset(99, options).status();
+    EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << message;
+    EXPECT_THAT(refused.message(), HasSubstr("CartPole-v1: " + message));
+    for (int i = 0; i < 5; ++i) {
+      ASSERT_EQ(env->Step(Push(i % 2))->observation, twin->Step(Push(i % 2))->observation);
+    }
+    ASSERT_EQ(env->Reset(std::nullopt, {})->observation,
+              twin->Reset(std::nullopt, {})->observation);
   }
+  // The environment's own check, on the raw environment, with the state read back exactly.
+  auto env = MakeEnv();
+  ResetOrDie(*env, 5);
+  const CartPoleState before = env->state();
+  EXPECT_EQ(env->Reset(99, {{"low", 0.1}, {"high", -0.1}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(AsArray(env->state()), AsArray(before));
+  // Not reseeded: the generator goes on from seed 5's first four draws.
+  ResetOrDie(*env, std::nullopt);
+  Rng rng(5);
+  for (int i = 0; i < 4; ++i) rng.Uniform();
+  EXPECT_EQ(env->state().x, rng.Uniform(-0.05, 0.05));
 }
 
 // Bullet against Gymnasium's equations: both integrators, 5 seeds, the default start and a
@@ -391,7 +426,6 @@ Tensor RenderOrDie(CartPoleEnv& env) {
 
 TEST(CartPoleTest, RendersGymnasiumsFrame) {
   auto env = MakeEnv();
-  EXPECT_EQ(env->Render().status().code(), absl::StatusCode::kFailedPrecondition);
   ResetOrDie(*env, 0);
   constexpr std::array<uint8_t, 3> kWhite = {255, 255, 255}, kBlack = {0, 0, 0},
                                    kPole = {202, 152, 101}, kAxle = {129, 132, 203};
@@ -424,10 +458,24 @@ TEST(CartPoleTest, RendersGymnasiumsFrame) {
   const Tensor moved = RenderOrDie(*env);
   EXPECT_EQ(PixelAt(moved, 425, 200), kPole);
   EXPECT_EQ(PixelAt(moved, 300, 200), kWhite);
+}
 
-  auto no_render = MakeEnv({}, "");
-  ResetOrDie(*no_render, 0);
-  EXPECT_EQ(no_render->Render().status().code(), absl::StatusCode::kFailedPrecondition);
+// As a user makes it: no frame before a Reset, nor from an environment made without a render
+// mode; the messages name the id and what to do.
+TEST(CartPoleTest, RenderNeedsAResetAndARenderMode) {
+  std::unique_ptr<Env> env = MakeRegistered("rgb_array");
+  const absl::Status early = env->Render().status();
+  EXPECT_EQ(early.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(early.message(), HasSubstr("CartPole-v1: Render called before Reset"));
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  EXPECT_TRUE(env->Render().ok());
+  std::unique_ptr<Env> no_render = MakeRegistered();
+  ASSERT_TRUE(no_render->Reset(0, {}).ok());
+  const absl::Status none = no_render->Render().status();
+  EXPECT_EQ(none.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(none.message(), HasSubstr("CartPole-v1: the environment was made without a "
+                                        "render_mode"));
+  EXPECT_THAT(none.message(), HasSubstr("make it with render_mode one of: rgb_array"));
 }
 
 }  // namespace

@@ -6,12 +6,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
 
 namespace gymrpc::envs {
 namespace {
+
+using ::testing::HasSubstr;
 
 const Registry& AllEnvs() {
   static const Registry* registry = [] {
@@ -128,6 +132,80 @@ TEST_P(ConformanceTest, EveryDeclaredRenderModeDraws) {
     } else if (mode == "rgb_array") {
       EXPECT_EQ(std::get<Tensor>(*frame).shape().size(), 3u);
     }
+  }
+}
+
+TEST_P(ConformanceTest, RenderNeedsADeclaredModeAndAReset) {
+  const EnvSpec* spec = *AllEnvs().Find(GetParam());
+  const absl::Status undeclared = AllEnvs().Make(GetParam(), {}, "human").status();
+  EXPECT_EQ(undeclared.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(undeclared.message(),
+              HasSubstr(absl::StrCat(GetParam(), ": render_mode 'human' is not declared")));
+  std::unique_ptr<Env> unrendered = *AllEnvs().Make(GetParam());
+  ASSERT_TRUE(unrendered->Reset(0, {}).ok());
+  const absl::Status refused = unrendered->Render().status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(
+      refused.message(),
+      HasSubstr(absl::StrCat(GetParam(), ": the environment was made without a render_mode")));
+  for (const std::string& mode : spec->render_modes) {
+    EXPECT_THAT(refused.message(), HasSubstr(mode));
+    const absl::Status early = (*AllEnvs().Make(GetParam(), {}, mode))->Render().status();
+    EXPECT_EQ(early.code(), absl::StatusCode::kFailedPrecondition);
+    EXPECT_THAT(early.message(),
+                HasSubstr(absl::StrCat(GetParam(), ": Render called before Reset")));
+  }
+}
+
+TEST_P(ConformanceTest, UndeclaredResetOptionsAreRefusedNamingTheAcceptedOnes) {
+  const EnvSpec* spec = *AllEnvs().Find(GetParam());
+  std::vector<std::string> accepted;
+  for (const KwargSpec& option : spec->reset_options) accepted.push_back(option.name);
+  std::unique_ptr<Env> env = Make();
+  const absl::Status refused = env->Reset(0, {{"no_such_option", 1}}).status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(
+      refused.message(),
+      HasSubstr(absl::StrCat(GetParam(), ": unknown reset option 'no_such_option'; ",
+                             accepted.empty() ? absl::StrCat(GetParam(), " takes no reset options")
+                                              : absl::StrCat("accepted reset options: ",
+                                                             absl::StrJoin(accepted, ", ")))));
+  // The refused Reset started no episode.
+  Rng rng(0);
+  EXPECT_EQ(env->Step(env->action_space().Sample(rng)).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
+TEST_P(ConformanceTest, DeclaredResetOptionsOfTheWrongTypeAreRefused) {
+  for (const KwargSpec& option : (*AllEnvs().Find(GetParam()))->reset_options) {
+    std::unique_ptr<Env> env = Make();
+    const absl::Status refused = env->Reset(0, {{option.name, Value(Struct{})}}).status();
+    EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << option.name;
+    EXPECT_THAT(refused.message(), HasSubstr(absl::StrCat(GetParam(), ": reset option '",
+                                                          option.name, "' must be a ")));
+  }
+}
+
+// The declared defaults are what the environment does without the options.
+TEST_P(ConformanceTest, DeclaredResetOptionDefaultsGiveTheUnoptionedEpisode) {
+  Struct defaults;
+  for (const KwargSpec& option : (*AllEnvs().Find(GetParam()))->reset_options) {
+    if (!option.default_value.is_null()) defaults[option.name] = option.default_value;
+  }
+  std::unique_ptr<Env> with = Make();
+  std::unique_ptr<Env> without = Make();
+  ResetResult a = *with->Reset(17, defaults);
+  ResetResult b = *without->Reset(17, {});
+  EXPECT_EQ(a.observation, b.observation);
+  EXPECT_EQ(a.info, b.info);
+  Rng actions(17);
+  for (int t = 0; t < 50; ++t) {
+    const Tensor action = with->action_space().Sample(actions);
+    absl::StatusOr<StepResult> sa = with->Step(action);
+    absl::StatusOr<StepResult> sb = without->Step(action);
+    ASSERT_TRUE(sa.ok() && sb.ok());
+    ASSERT_EQ(sa->observation, sb->observation) << "step " << t;
+    if (sa->terminated || sa->truncated) break;
   }
 }
 

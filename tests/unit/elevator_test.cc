@@ -26,20 +26,29 @@ using ::testing::HasSubstr;
 constexpr double kDt = ElevatorEnv::kControlPeriod;
 constexpr int kEpisodeSteps = 700;
 
-absl::StatusOr<std::unique_ptr<Env>> TryMake(const Struct& kwargs, bool discrete = false,
-                                             const std::string& render_mode = "") {
+absl::StatusOr<std::unique_ptr<Env>> TryMake(const Struct& kwargs, bool discrete = false) {
   const EnvSpec spec = discrete ? ElevatorDiscreteSpec() : ElevatorSpec();
   absl::StatusOr<Kwargs> parsed = Kwargs::Parse(spec.id, spec.kwargs, kwargs);
   if (!parsed.ok()) return parsed.status();
-  return discrete ? MakeElevatorDiscrete(*parsed, render_mode) : MakeElevator(*parsed, render_mode);
+  return discrete ? MakeElevatorDiscrete(*parsed) : MakeElevator(*parsed);
 }
 
-std::unique_ptr<ElevatorEnv> MakeEnv(const Struct& kwargs = {}, bool discrete = false,
-                                     const std::string& render_mode = "") {
-  absl::StatusOr<std::unique_ptr<Env>> env = TryMake(kwargs, discrete, render_mode);
+std::unique_ptr<ElevatorEnv> MakeEnv(const Struct& kwargs = {}, bool discrete = false) {
+  absl::StatusOr<std::unique_ptr<Env>> env = TryMake(kwargs, discrete);
   EXPECT_TRUE(env.ok()) << env.status();
   if (!env.ok()) return nullptr;
   return std::unique_ptr<ElevatorEnv>(static_cast<ElevatorEnv*>(env->release()));
+}
+
+// Elevator-v0 as a user makes it, through the registry and its wrappers.
+absl::StatusOr<std::unique_ptr<Env>> MakeRegistered(const Struct& kwargs = {},
+                                                    const std::string& render_mode = "") {
+  static const Registry* registry = [] {
+    auto* r = new Registry;
+    EXPECT_TRUE(r->Register(ElevatorSpec(), MakeElevator).ok());
+    return r;
+  }();
+  return registry->Make("Elevator-v0", kwargs, render_mode);
 }
 
 Tensor Torque(double torque) {
@@ -460,7 +469,9 @@ TEST(ElevatorTest, KwargErrorsNameTheKwarg) {
     EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << name;
     EXPECT_THAT(status.message(), HasSubstr(name)) << status;
   }
-  EXPECT_EQ(TryMake({}, false, "ansi").status().code(), absl::StatusCode::kInvalidArgument);
+  const absl::Status ansi = MakeRegistered({}, "ansi").status();
+  EXPECT_EQ(ansi.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(ansi.message(), HasSubstr("Elevator-v0: render_mode 'ansi' is not declared"));
   // Custom sequences are fine, negative floors included.
   auto custom =
       MakeEnv({{"floors", Value(List{Value(-1.0), Value(2.0)})}, {"floor_height", Value(4.0)}});
@@ -468,19 +479,28 @@ TEST(ElevatorTest, KwargErrorsNameTheKwarg) {
   EXPECT_EQ(custom->observation_space().high()[0], 8.0);
 }
 
+// Refused options change nothing, whether the registry's wrapper refuses them (unknown, not an
+// integer, negative) or the environment itself (above this capacity).
 TEST(ElevatorTest, RefusedResetChangesNothing) {
-  auto env = MakeEnv();
-  auto twin = MakeEnv();
+  std::unique_ptr<Env> env = *MakeRegistered();
+  std::unique_ptr<Env> twin = *MakeRegistered();
   ResetOrDie(*env, 3);
   ResetOrDie(*twin, 3);
   StepOrDie(*env, Torque(10));
   StepOrDie(*twin, Torque(10));
-  for (const Struct& options :
-       {Struct{{"bogus", Value(1)}}, Struct{{"passengers", Value(9)}},
-        Struct{{"passengers", Value(2.5)}}, Struct{{"passengers", Value("two")}}}) {
+  const std::vector<std::pair<Struct, std::string>> refused = {
+      {{{"bogus", Value(1)}},
+       "Elevator-v0: unknown reset option 'bogus'; accepted reset options: passengers"},
+      {{{"passengers", Value(9)}},
+       "Elevator-v0: reset option 'passengers' must be an integer in [0, 8] (the capacity), got 9"},
+      {{{"passengers", Value(2.5)}}, "Elevator-v0: reset option 'passengers' must be a int"},
+      {{{"passengers", Value("two")}}, "Elevator-v0: reset option 'passengers' must be a int"},
+      {{{"passengers", Value(-1)}}, "Elevator-v0: reset option 'passengers' must be >= 0, got -1"},
+  };
+  for (const auto& [options, message] : refused) {
     absl::Status status = env->Reset(4, options).status();
     EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(status.message(), HasSubstr(options.begin()->first));
+    EXPECT_THAT(status.message(), HasSubstr(message));
   }
   for (int k = 0; k < 20; ++k) {
     ASSERT_EQ(StepOrDie(*env, Torque(5)).observation, StepOrDie(*twin, Torque(5)).observation);
@@ -614,8 +634,7 @@ int CountColor(const Tensor& frame, Color color) {
 }
 
 TEST(ElevatorTest, RenderDrawsTheCarWhereItIs) {
-  auto env = MakeEnv({{"mode", Value("pid")}}, false, "rgb_array");
-  EXPECT_EQ(env->Render().status().code(), absl::StatusCode::kFailedPrecondition);
+  auto env = MakeEnv({{"mode", Value("pid")}});
   ResetOrDie(*env, 0);
   absl::StatusOr<RenderFrame> first = env->Render();
   ASSERT_TRUE(first.ok()) << first.status();
@@ -632,7 +651,24 @@ TEST(ElevatorTest, RenderDrawsTheCarWhereItIs) {
   std::printf("car's mean pixel row at 0 m: %.1f, at 12 m: %.1f\n", bottom_row, top_row);
   // 12 m at the frame's scale (400 px for about 21 m) is over 200 px up.
   EXPECT_LT(top_row, bottom_row - 200);
-  EXPECT_EQ(MakeEnv()->Render().status().code(), absl::StatusCode::kFailedPrecondition);
+}
+
+// As a user makes it: no frame before a Reset, nor from an environment made without a render
+// mode; the messages name the id and what to do.
+TEST(ElevatorTest, RenderNeedsAResetAndARenderMode) {
+  std::unique_ptr<Env> env = *MakeRegistered({}, "rgb_array");
+  const absl::Status early = env->Render().status();
+  EXPECT_EQ(early.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(early.message(), HasSubstr("Elevator-v0: Render called before Reset"));
+  ResetOrDie(*env, 0);
+  EXPECT_TRUE(env->Render().ok());
+  std::unique_ptr<Env> no_render = *MakeRegistered();
+  ResetOrDie(*no_render, 0);
+  const absl::Status none = no_render->Render().status();
+  EXPECT_EQ(none.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(none.message(), HasSubstr("Elevator-v0: the environment was made without a "
+                                        "render_mode"));
+  EXPECT_THAT(none.message(), HasSubstr("make it with render_mode one of: rgb_array"));
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "common/tensor.h"
 #include "common/value.h"
 #include "envs/kwargs.h"
+#include "envs/registry.h"
 #include "envs/render/ansi.h"
 
 namespace gymrpc::envs {
@@ -33,7 +34,16 @@ constexpr int64_t kUp = 3;
 
 absl::StatusOr<std::unique_ptr<Env>> Make(const Struct& given) {
   ASSIGN_OR_RETURN(Kwargs kwargs, Kwargs::Parse("GridWorld-v0", GridWorldSpec().kwargs, given));
-  return MakeGridWorld(kwargs, "ansi");
+  return MakeGridWorld(kwargs);
+}
+
+// GridWorld-v0 as a user makes it, through the registry and its wrappers.
+std::unique_ptr<Env> MakeRegistered() {
+  Registry registry;
+  EXPECT_TRUE(registry.Register(GridWorldSpec(), MakeGridWorld).ok());
+  absl::StatusOr<std::unique_ptr<Env>> env = registry.Make("GridWorld-v0", {}, "ansi");
+  EXPECT_TRUE(env.ok()) << env.status();
+  return env.ok() ? std::move(*env) : nullptr;
 }
 
 std::unique_ptr<Env> MakeOk(const Struct& given) {
@@ -395,11 +405,16 @@ TEST(GridWorldTest, RenderShowsTheAgentAndTheLastAction) {
 }
 
 TEST(GridWorldTest, ResetRejectsOptions) {
-  std::unique_ptr<Env> env = MakeOk({});
+  std::unique_ptr<Env> env = MakeRegistered();
   ASSERT_NE(env, nullptr);
   absl::StatusOr<ResetResult> reset = env->Reset(0, {{"start", 3}});
   EXPECT_EQ(reset.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_TRUE(absl::StrContains(reset.status().message(), "'start'")) << reset.status();
+  EXPECT_TRUE(absl::StrContains(reset.status().message(),
+                                "GridWorld-v0: unknown reset option 'start'; GridWorld-v0 takes no "
+                                "reset options"))
+      << reset.status();
+  // The refused Reset started no episode.
+  EXPECT_EQ(env->Step(Tensor::Scalar(kUp)).status().code(), absl::StatusCode::kFailedPrecondition);
 }
 
 struct KwargErrorCase {

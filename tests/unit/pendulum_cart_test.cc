@@ -18,17 +18,27 @@ using ::testing::HasSubstr;
 
 constexpr double kDt = PendulumCartEnv::kControlPeriod;
 
-absl::StatusOr<std::unique_ptr<Env>> MakeRaw(const Struct& kwargs,
-                                             const std::string& render_mode = "") {
+absl::StatusOr<std::unique_ptr<Env>> MakeRaw(const Struct& kwargs) {
   absl::StatusOr<Kwargs> parsed = Kwargs::Parse("PendulumCart-v0", PendulumCartKwargs(), kwargs);
   if (!parsed.ok()) return parsed.status();
-  return MakePendulumCart(*parsed, render_mode);
+  return MakePendulumCart(*parsed);
 }
 
-std::unique_ptr<PendulumCartEnv> Make(const Struct& kwargs, const std::string& render_mode = "") {
-  absl::StatusOr<std::unique_ptr<Env>> env = MakeRaw(kwargs, render_mode);
+std::unique_ptr<PendulumCartEnv> Make(const Struct& kwargs) {
+  absl::StatusOr<std::unique_ptr<Env>> env = MakeRaw(kwargs);
   EXPECT_TRUE(env.ok()) << env.status();
   return std::unique_ptr<PendulumCartEnv>(static_cast<PendulumCartEnv*>(env->release()));
+}
+
+// PendulumCart-v0 as a user makes it, through the registry and its wrappers.
+absl::StatusOr<std::unique_ptr<Env>> MakeRegistered(const Struct& kwargs,
+                                                    const std::string& render_mode = "") {
+  static const Registry* registry = [] {
+    auto* r = new Registry;
+    EXPECT_TRUE(r->Register(PendulumCartSpec(), MakePendulumCart).ok());
+    return r;
+  }();
+  return registry->Make("PendulumCart-v0", kwargs, render_mode);
 }
 
 void ResetOk(PendulumCartEnv& env, std::optional<uint64_t> seed, const Struct& options) {
@@ -507,25 +517,35 @@ TEST(PendulumCartTest, KwargErrorsNameTheKwarg) {
     EXPECT_EQ(env.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_THAT(env.status().message(), HasSubstr(c.needle));
   }
-  EXPECT_THAT(MakeRaw({}, "human").status().message(), HasSubstr("render_mode"));
+  const absl::Status human = MakeRegistered({}, "human").status();
+  EXPECT_EQ(human.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(human.message(), HasSubstr("PendulumCart-v0: render_mode 'human' is not declared"));
   // The same disturbance settings are fine when the disturbance is off.
   EXPECT_TRUE(MakeRaw({{"disturbance_interval", 0.1}, {"disturbance_force", 0.0}}).ok());
 }
 
 TEST(PendulumCartTest, ResetOptions) {
+  std::unique_ptr<Env> registered = *MakeRegistered({{"mode", "pid"}});
+  EXPECT_THAT(registered->Reset(1, {{"angle", 0.1}}).status().message(),
+              HasSubstr("PendulumCart-v0: unknown reset option 'angle'; accepted reset options: "
+                        "initial_angle, initial_angular_velocity"));
+  EXPECT_THAT(registered->Reset(1, {{"initial_angle", 1.0}}).status().message(),
+              HasSubstr("PendulumCart-v0: reset option 'initial_angle' must be inside"));
+  EXPECT_THAT(registered->Reset(1, {{"initial_angular_velocity", "fast"}}).status().message(),
+              HasSubstr("PendulumCart-v0: reset option 'initial_angular_velocity' must be a "
+                        "double"));
+  EXPECT_THAT(registered->Reset(1, {{"initial_angle", Value()}}).status().message(),
+              HasSubstr("reset option 'initial_angle' must be a double, got null"));
+  // A refused reset did not reseed: the generator goes on as if it never happened, whether the
+  // wrapper refused the options or the environment did.
+  std::unique_ptr<Env> fresh = *MakeRegistered({{"mode", "pid"}});
+  ASSERT_TRUE(registered->Reset(1, {}).ok());
+  ASSERT_TRUE(fresh->Reset(1, {}).ok());
+  EXPECT_FALSE(registered->Reset(std::nullopt, {{"nope", 1.0}}).ok());
+  EXPECT_FALSE(registered->Reset(std::nullopt, {{"initial_angle", -1.0}}).ok());
+  EXPECT_EQ(registered->Reset(std::nullopt, {})->observation,
+            fresh->Reset(std::nullopt, {})->observation);
   auto env = Make({{"mode", "pid"}});
-  EXPECT_THAT(env->Reset(1, {{"angle", 0.1}}).status().message(),
-              HasSubstr("unknown reset option 'angle'"));
-  EXPECT_THAT(env->Reset(1, {{"initial_angle", 1.0}}).status().message(),
-              HasSubstr("'initial_angle' must be inside"));
-  EXPECT_THAT(env->Reset(1, {{"initial_angular_velocity", "fast"}}).status().message(),
-              HasSubstr("'initial_angular_velocity' must be a finite number"));
-  // A refused reset did not reseed: the generator goes on as if it never happened.
-  auto fresh = Make({{"mode", "pid"}});
-  ResetOk(*env, 1, {});
-  ResetOk(*fresh, 1, {});
-  EXPECT_FALSE(env->Reset(std::nullopt, {{"nope", 1.0}}).ok());
-  EXPECT_EQ(env->Reset(std::nullopt, {})->observation, fresh->Reset(std::nullopt, {})->observation);
   // The options replace the draws, which still happen: the pushes stay the seed's.
   ResetResult r = *env->Reset(3, {{"initial_angle", -0.2}, {"initial_angular_velocity", 0.4}});
   EXPECT_EQ(env->state().theta, -0.2);
@@ -566,8 +586,7 @@ int CountColor(const Tensor& frame, uint8_t r, uint8_t g, uint8_t b) {
 }
 
 TEST(PendulumCartTest, RenderShowsTheScene) {
-  auto env = Make({{"mode", "pid"}, {"disturbance_jitter", 0.0}, {"disturbance_interval", 1.0}},
-                  "rgb_array");
+  auto env = Make({{"mode", "pid"}, {"disturbance_jitter", 0.0}, {"disturbance_interval", 1.0}});
   ResetOk(*env, 0, {});
   int frames_with_arrow = 0;
   for (int t = 0; t < 120; ++t) {
@@ -584,7 +603,24 @@ TEST(PendulumCartTest, RenderShowsTheScene) {
     EXPECT_GT(CountColor(frame, 60, 60, 60), 100) << "the tip mass";
   }
   EXPECT_EQ(frames_with_arrow, 10);  // Pushes at steps 50-54 and 100-104.
-  EXPECT_FALSE(Make({})->Render().ok()) << "no render mode";
+}
+
+// As a user makes it: no frame before a Reset, nor from an environment made without a render
+// mode; the messages name the id and what to do.
+TEST(PendulumCartTest, RenderNeedsAResetAndARenderMode) {
+  std::unique_ptr<Env> env = *MakeRegistered({}, "rgb_array");
+  const absl::Status early = env->Render().status();
+  EXPECT_EQ(early.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(early.message(), HasSubstr("PendulumCart-v0: Render called before Reset"));
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  EXPECT_TRUE(env->Render().ok());
+  std::unique_ptr<Env> no_render = *MakeRegistered({});
+  ASSERT_TRUE(no_render->Reset(0, {}).ok());
+  const absl::Status none = no_render->Render().status();
+  EXPECT_EQ(none.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(none.message(), HasSubstr("PendulumCart-v0: the environment was made without a "
+                                        "render_mode"));
+  EXPECT_THAT(none.message(), HasSubstr("make it with render_mode one of: rgb_array"));
 }
 
 }  // namespace

@@ -13,21 +13,33 @@
 
 #include "common/rng.h"
 #include "envs/registry.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace gymrpc::envs {
 namespace {
 
+using ::testing::HasSubstr;
+
 constexpr double kPi = std::numbers::pi;
 
-std::unique_ptr<PendulumEnv> MakeEnv(const Struct& kwargs = {},
-                                     const std::string& render_mode = "rgb_array") {
+std::unique_ptr<PendulumEnv> MakeEnv(const Struct& kwargs = {}) {
   absl::StatusOr<Kwargs> parsed = Kwargs::Parse("Pendulum-v1", PendulumSpec().kwargs, kwargs);
   EXPECT_TRUE(parsed.ok()) << parsed.status();
-  absl::StatusOr<std::unique_ptr<Env>> env = MakePendulum(*parsed, render_mode);
+  absl::StatusOr<std::unique_ptr<Env>> env = MakePendulum(*parsed);
   EXPECT_TRUE(env.ok()) << env.status();
   EXPECT_NE(dynamic_cast<PendulumEnv*>(env->get()), nullptr);
   return std::unique_ptr<PendulumEnv>(static_cast<PendulumEnv*>(env->release()));
+}
+
+// Pendulum-v1 as a user makes it, through the registry and its wrappers.
+absl::StatusOr<std::unique_ptr<Env>> MakeRegistered(const std::string& render_mode = "") {
+  static const Registry* registry = [] {
+    auto* r = new Registry;
+    EXPECT_TRUE(r->Register(PendulumSpec(), MakePendulum).ok());
+    return r;
+  }();
+  return registry->Make("Pendulum-v1", {}, render_mode);
 }
 
 ResetResult ResetOrDie(PendulumEnv& env, std::optional<uint64_t> seed, const Struct& options = {}) {
@@ -93,8 +105,10 @@ TEST(PendulumTest, KwargsAndRenderModeErrors) {
   }
   absl::StatusOr<Kwargs> defaults = Kwargs::Parse("Pendulum-v1", specs, {});
   ASSERT_TRUE(defaults.ok());
-  EXPECT_EQ(MakePendulum(*defaults, "ansi").status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_TRUE(MakePendulum(*defaults, "").ok());
+  EXPECT_TRUE(MakePendulum(*defaults).ok());
+  const absl::Status ansi = MakeRegistered("ansi").status();
+  EXPECT_EQ(ansi.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(ansi.message(), HasSubstr("Pendulum-v1: render_mode 'ansi' is not declared"));
 }
 
 // The numbers of /usr/bin/python3 -c "import numpy as np; print(np.random.default_rng(SEED)
@@ -125,23 +139,33 @@ TEST(PendulumTest, StartStateIsNumpys) {
   EXPECT_EQ(env->state().theta, 0.8605556614246863);
 }
 
+// The registry's wrapper refuses bad options before the environment sees them: the episode
+// and the generator go on as a twin's that was never asked.
 TEST(PendulumTest, BadResetOptionsAreRefusedAndChangeNothing) {
-  auto env = MakeEnv();
-  for (const Struct& bad : {Struct{{"low", 0.1}}, Struct{{"x_init", "pi"}},
-                            Struct{{"y_init", std::nan("")}}, Struct{{"x_init", true}}}) {
-    ResetOrDie(*env, 5);
-    const PendulumState before = env->state();
-    absl::StatusOr<ResetResult> r = env->Reset(99, bad);
-    ASSERT_FALSE(r.ok()) << Value(bad).DebugString();
-    EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_NE(r.status().message().find(bad.begin()->first), std::string::npos) << r.status();
-    EXPECT_EQ(env->state().theta, before.theta);
+  const std::vector<std::pair<Struct, std::string>> bad = {
+      {{{"low", 0.1}}, "unknown reset option 'low'; accepted reset options: x_init, y_init"},
+      {{{"x_init", "pi"}}, "reset option 'x_init' must be a double"},
+      {{{"y_init", std::nan("")}}, "reset option 'y_init' must be a finite number"},
+      {{{"x_init", true}}, "reset option 'x_init' must be a double"},
+  };
+  for (const auto& [options, message] : bad) {
+    std::unique_ptr<Env> env = *MakeRegistered();
+    std::unique_ptr<Env> twin = *MakeRegistered();
+    ASSERT_TRUE(env->Reset(5, {}).ok());
+    ASSERT_TRUE(twin->Reset(5, {}).ok());
+    const absl::Status refused = env->Reset(99, options).status();
+    EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << message;
+    EXPECT_THAT(refused.message(), HasSubstr("Pendulum-v1: " + message));
+    for (int i = 0; i < 5; ++i) {
+      ASSERT_EQ(env->Step(Torque(1.0f))->observation, twin->Step(Torque(1.0f))->observation);
+    }
     // Not reseeded: the generator goes on after seed 5's two draws.
-    ResetOrDie(*env, std::nullopt);
+    const Tensor next = env->Reset(std::nullopt, {})->observation;
+    ASSERT_EQ(next, twin->Reset(std::nullopt, {})->observation);
     Rng rng(5);
     rng.Uniform();
     rng.Uniform();
-    EXPECT_EQ(env->state().theta, rng.Uniform(-kPi, kPi));
+    EXPECT_EQ(next.values<float>()[0], static_cast<float>(std::cos(rng.Uniform(-kPi, kPi))));
   }
 }
 
@@ -289,7 +313,6 @@ Tensor RenderOrDie(PendulumEnv& env) {
 
 TEST(PendulumTest, RendersGymnasiumsFrame) {
   auto env = MakeEnv();
-  EXPECT_EQ(env->Render().status().code(), absl::StatusCode::kFailedPrecondition);
   ResetOrDie(*env, 0);
   constexpr std::array<uint8_t, 3> kWhite = {255, 255, 255}, kBlack = {0, 0, 0},
                                    kRod = {204, 77, 77};
@@ -321,10 +344,24 @@ TEST(PendulumTest, RendersGymnasiumsFrame) {
   ResetOrDie(*env, 0);
   env->set_state({kPi / 2, 0.0});
   EXPECT_EQ(CountColor(RenderOrDie(*env), kBlack), black_before);  // Reset forgets it.
+}
 
-  auto no_render = MakeEnv({}, "");
-  ResetOrDie(*no_render, 0);
-  EXPECT_EQ(no_render->Render().status().code(), absl::StatusCode::kFailedPrecondition);
+// As a user makes it: no frame before a Reset, nor from an environment made without a render
+// mode; the messages name the id and what to do.
+TEST(PendulumTest, RenderNeedsAResetAndARenderMode) {
+  std::unique_ptr<Env> env = *MakeRegistered("rgb_array");
+  const absl::Status early = env->Render().status();
+  EXPECT_EQ(early.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(early.message(), HasSubstr("Pendulum-v1: Render called before Reset"));
+  ASSERT_TRUE(env->Reset(0, {}).ok());
+  EXPECT_TRUE(env->Render().ok());
+  std::unique_ptr<Env> no_render = *MakeRegistered();
+  ASSERT_TRUE(no_render->Reset(0, {}).ok());
+  const absl::Status none = no_render->Render().status();
+  EXPECT_EQ(none.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(none.message(), HasSubstr("Pendulum-v1: the environment was made without a "
+                                        "render_mode"));
+  EXPECT_THAT(none.message(), HasSubstr("make it with render_mode one of: rgb_array"));
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // The registry and the wrappers every made environment gets: kwargs validation, render modes,
-// the time limit and OrderEnforcing.
+// the time limit and OrderEnforcing (call order, reset options, actions).
 #include "envs/registry.h"
 
 #include <gmock/gmock.h>
@@ -13,14 +13,16 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Counts up by the action; terminates when the count reaches `goal`.
+// Counts up by the action from the reset option "start" (0 when not given); terminates when the
+// count reaches `goal`.
 class CounterEnv : public Env {
  public:
   explicit CounterEnv(int64_t goal) : goal_(goal) {}
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
-    count_ = 0;
+  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct& options) override {
+    auto start = options.find("start");
+    count_ = start == options.end() ? 0 : static_cast<int64_t>(start->second.number_value());
     return ResetResult{Tensor::Scalar(count_), {}};
   }
   absl::StatusOr<StepResult> Step(const Tensor& action) override {
@@ -46,11 +48,16 @@ Registry MakeRegistry() {
                            .type = KwargType::kInt,
                            .default_value = 100,
                            .description = "the count that ends the episode",
-                           .min = 1}}};
+                           .min = 1}},
+               .reset_options = {{.name = "start",
+                                  .type = KwargType::kInt,
+                                  .default_value = 0,
+                                  .description = "the count to start from",
+                                  .min = 0,
+                                  .max = 10}}};
   EXPECT_TRUE(registry
                   .Register(spec,
-                            [](const Kwargs& kwargs,
-                               const std::string&) -> absl::StatusOr<std::unique_ptr<Env>> {
+                            [](const Kwargs& kwargs) -> absl::StatusOr<std::unique_ptr<Env>> {
                               return std::make_unique<CounterEnv>(kwargs.GetInt("goal"));
                             })
                   .ok());
@@ -71,13 +78,18 @@ TEST(RegistryTest, UnknownIdsAreNotFoundAndNameWhatExists) {
 
 TEST(RegistryTest, RegistrationRefusesBadAndDuplicateIds) {
   Registry registry = MakeRegistry();
-  auto factory = [](const Kwargs&, const std::string&) -> absl::StatusOr<std::unique_ptr<Env>> {
+  auto factory = [](const Kwargs&) -> absl::StatusOr<std::unique_ptr<Env>> {
     return std::make_unique<CounterEnv>(1);
   };
   EXPECT_EQ(registry.Register({.id = "Counter-v1"}, factory).code(),
             absl::StatusCode::kAlreadyExists);
   EXPECT_EQ(registry.Register({.id = "NoVersion"}, factory).code(),
             absl::StatusCode::kInvalidArgument);
+  // An environment is not told its render mode, so it may declare only one.
+  const absl::Status two_modes =
+      registry.Register({.id = "Two-v0", .render_modes = {"ansi", "rgb_array"}}, factory);
+  EXPECT_EQ(two_modes.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(two_modes.message()), HasSubstr("declares render modes ansi, rgb_array"));
   EXPECT_EQ(registry.List().size(), 1u);
 }
 
@@ -120,9 +132,14 @@ TEST(RegistryTest, MaxEpisodeStepsOverridesTheSpec) {
 TEST(OrderEnforcingTest, StepBeforeResetAndAfterTerminationAreRefused) {
   const Registry registry = MakeRegistry();
   std::unique_ptr<Env> env = *registry.Make("Counter-v1", {{"goal", 2}}, "ansi");
-  EXPECT_EQ(env->Step(Tensor::Scalar(int64_t{1})).status().code(),
-            absl::StatusCode::kFailedPrecondition);
-  EXPECT_EQ(env->Render().status().code(), absl::StatusCode::kFailedPrecondition);
+  absl::StatusOr<StepResult> early = env->Step(Tensor::Scalar(int64_t{1}));
+  EXPECT_EQ(early.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(early.status().message()),
+              HasSubstr("Counter-v1: Step called before Reset: call Reset"));
+  absl::StatusOr<RenderFrame> frame = env->Render();
+  EXPECT_EQ(frame.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(frame.status().message()),
+              HasSubstr("Counter-v1: Render called before Reset"));
   ASSERT_TRUE(env->Reset(0, {}).ok());
   EXPECT_TRUE(env->Step(Tensor::Scalar(int64_t{2}))->terminated);
   absl::StatusOr<StepResult> after = env->Step(Tensor::Scalar(int64_t{1}));
@@ -137,6 +154,7 @@ TEST(OrderEnforcingTest, ARefusedActionDoesNotAdvanceTheEnvironment) {
   ASSERT_TRUE(env->Step(Tensor::Scalar(int64_t{2})).ok());
   absl::StatusOr<StepResult> refused = env->Step(Tensor::Scalar(int64_t{3}));
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(refused.status().message()), HasSubstr("Counter-v1: action 3"));
   EXPECT_EQ(env->Step(Tensor::Scalar(1.0)).status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(std::get<std::string>(*env->Render()), "2");
   // The refused steps did not count towards the time limit either.
@@ -150,7 +168,51 @@ TEST(OrderEnforcingTest, RenderWithoutARenderModeSaysWhichToChoose) {
   ASSERT_TRUE(env->Reset(0, {}).ok());
   absl::StatusOr<RenderFrame> frame = env->Render();
   EXPECT_EQ(frame.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(frame.status().message()),
+              HasSubstr("Counter-v1: the environment was made without a render_mode"));
   EXPECT_THAT(std::string(frame.status().message()), HasSubstr("render_mode one of: ansi"));
+}
+
+TEST(OrderEnforcingTest, ResetOptionsAreCheckedAgainstTheSpecAndPassedOnUnchanged) {
+  const Registry registry = MakeRegistry();
+  std::unique_ptr<Env> env = *registry.Make("Counter-v1", {}, "ansi");
+  ASSERT_TRUE(env->Reset(0, {{"start", 7}}).ok());
+  EXPECT_EQ(std::get<std::string>(*env->Render()), "7");
+  const std::vector<std::pair<Struct, std::string>> refused = {
+      {{{"begin", 1}}, "Counter-v1: unknown reset option 'begin'; accepted reset options: start"},
+      {{{"start", 1.5}}, "Counter-v1: reset option 'start' must be a int, got 1.5 (number)"},
+      {{{"start", "1"}}, "Counter-v1: reset option 'start' must be a int"},
+      {{{"start", 11}}, "Counter-v1: reset option 'start' must be in [0, 10], got 11"},
+      {{{"start", Value()}}, "Counter-v1: reset option 'start' must be a int, got null (null)"},
+  };
+  ASSERT_TRUE(env->Step(Tensor::Scalar(int64_t{1})).ok());
+  for (const auto& [options, message] : refused) {
+    absl::StatusOr<ResetResult> reset = env->Reset(0, options);
+    EXPECT_EQ(reset.status().code(), absl::StatusCode::kInvalidArgument) << message;
+    EXPECT_THAT(std::string(reset.status().message()), HasSubstr(message));
+  }
+  // The refused resets reached neither the environment nor the time limit: the episode of 8
+  // goes on, and its fifth step is still the one that truncates.
+  EXPECT_EQ(std::get<std::string>(*env->Render()), "8");
+  for (int i = 2; i <= 4; ++i) EXPECT_FALSE(env->Step(Tensor::Scalar(int64_t{0}))->truncated);
+  EXPECT_TRUE(env->Step(Tensor::Scalar(int64_t{0}))->truncated);
+}
+
+TEST(OrderEnforcingTest, AnIdWithoutResetOptionsSaysSo) {
+  Registry registry;
+  ASSERT_TRUE(registry
+                  .Register({.id = "Plain-v0"},
+                            [](const Kwargs&) -> absl::StatusOr<std::unique_ptr<Env>> {
+                              return std::make_unique<CounterEnv>(5);
+                            })
+                  .ok());
+  std::unique_ptr<Env> env = *registry.Make("Plain-v0");
+  absl::StatusOr<ResetResult> reset = env->Reset(0, {{"start", 1}});
+  EXPECT_EQ(reset.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(reset.status().message()),
+              HasSubstr("Plain-v0: unknown reset option 'start'; Plain-v0 takes no reset options"));
+  EXPECT_EQ(env->Step(Tensor::Scalar(int64_t{1})).status().code(),
+            absl::StatusCode::kFailedPrecondition);
 }
 
 }  // namespace

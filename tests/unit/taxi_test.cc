@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/rng.h"
+#include "envs/registry.h"
 #include "gtest/gtest.h"
 
 namespace gymrpc::envs {
@@ -19,10 +20,20 @@ constexpr int kInTaxi = 4;
 std::unique_ptr<TaxiEnv> MakeEnv(const Struct& kwargs = {}) {
   absl::StatusOr<Kwargs> parsed = Kwargs::Parse("Taxi-v3", TaxiSpec().kwargs, kwargs);
   EXPECT_TRUE(parsed.ok()) << parsed.status();
-  absl::StatusOr<std::unique_ptr<Env>> env = MakeTaxi(*parsed, "ansi");
+  absl::StatusOr<std::unique_ptr<Env>> env = MakeTaxi(*parsed);
   EXPECT_TRUE(env.ok()) << env.status();
   EXPECT_NE(dynamic_cast<TaxiEnv*>(env->get()), nullptr);
   return std::unique_ptr<TaxiEnv>(static_cast<TaxiEnv*>(env->release()));
+}
+
+// Taxi-v3 as a user makes it, through the registry and its wrappers.
+absl::StatusOr<std::unique_ptr<Env>> MakeRegistered(const std::string& render_mode = "") {
+  static const Registry* registry = [] {
+    auto* r = new Registry;
+    EXPECT_TRUE(r->Register(TaxiSpec(), MakeTaxi).ok());
+    return r;
+  }();
+  return registry->Make("Taxi-v3", {}, render_mode);
 }
 
 int64_t Obs(const Tensor& t) { return t.values<int64_t>().at(0); }
@@ -71,8 +82,20 @@ TEST(TaxiTest, SpecAndSpaces) {
 TEST(TaxiTest, BadRenderModeAndKwargsAreRejected) {
   absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("Taxi-v3", TaxiSpec().kwargs, {});
   ASSERT_TRUE(kwargs.ok());
-  EXPECT_EQ(MakeTaxi(*kwargs, "rgb_array").status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_TRUE(MakeTaxi(*kwargs, "").ok());
+  EXPECT_TRUE(MakeTaxi(*kwargs).ok());
+  const absl::Status rgb = MakeRegistered("rgb_array").status();
+  EXPECT_EQ(rgb.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(rgb.message().find("Taxi-v3: render_mode 'rgb_array' is not declared; declared render "
+                               "modes: ansi"),
+            std::string::npos)
+      << rgb;
+  std::unique_ptr<Env> no_render = *MakeRegistered();
+  ASSERT_TRUE(no_render->Reset(0, {}).ok());
+  const absl::Status none = no_render->Render().status();
+  EXPECT_EQ(none.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(none.message().find("Taxi-v3: the environment was made without a render_mode"),
+            std::string::npos)
+      << none;
   EXPECT_FALSE(Kwargs::Parse("Taxi-v3", TaxiSpec().kwargs, {{"is_raining", true}}).ok());
 }
 
@@ -371,10 +394,16 @@ TEST(TaxiTest, AnsiRender) {
 }
 
 TEST(TaxiTest, ResetRejectsOptions) {
-  auto env = MakeEnv();
+  std::unique_ptr<Env> env = *MakeRegistered();
   absl::StatusOr<ResetResult> r = env->Reset(0, {{"start_state", 3}});
   EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(r.status().message().find("start_state"), std::string::npos) << r.status();
+  EXPECT_NE(r.status().message().find(
+                "Taxi-v3: unknown reset option 'start_state'; Taxi-v3 takes no reset options"),
+            std::string::npos)
+      << r.status();
+  // The refused Reset started no episode.
+  EXPECT_EQ(env->Step(Tensor::Scalar(kSouth)).status().code(),
+            absl::StatusCode::kFailedPrecondition);
 }
 
 // Gymnasium's fickle passenger for env.reset(seed=s), s = 0..9, with the passenger aboard at R

@@ -255,6 +255,42 @@ TEST(VectorEnvResetTest, BadMasksAndOptionsAreRefusedAndChangeNothing) {
   ExpectStep(vec->Step(Ints({kRight, kRight})), {2, 2}, {10, 10}, {true, true}, {false, false});
 }
 
+// Options reach every copy, copy i exactly as a single environment reset with seed + i and
+// the same options; each copy refuses bad ones as a single environment does, the wrapper's
+// checks and the environment's own alike, and the refused Reset changes nothing.
+TEST(VectorEnvResetTest, OptionsGoToEveryCopyAndAreRefusedAsASingleEnvironmentRefusesThem) {
+  auto vec = MakeVec("CartPole-v1", 3);
+  const Struct wide = {{"low", -0.2}, {"high", 0.3}};
+  absl::StatusOr<VectorResetResult> reset = vec->Reset(8, wide);
+  ASSERT_TRUE(reset.ok()) << reset.status();
+  for (int64_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(RowOf(reset->observations, i),
+              MakeSingle("CartPole-v1")->Reset(8 + i, wide)->observation)
+        << "copy " << i;
+  }
+  auto twin = MakeVec("CartPole-v1", 3);
+  ASSERT_TRUE(twin->Reset(8, wide).ok());
+  const std::vector<std::pair<Struct, std::string>> refused = {
+      {{{"low", "x"}}, "copy 0: CartPole-v1: reset option 'low' must be a double"},
+      {{{"low", 0.1}, {"high", -0.1}},
+       "copy 0: CartPole-v1: reset option low (0.1) must not exceed high (-0.1)"},
+      {{{"bogus", 1}},
+       "copy 0: CartPole-v1: unknown reset option 'bogus'; accepted reset options: "
+       "low, high"},
+  };
+  for (const auto& [options, message] : refused) {
+    const absl::Status status = vec->Reset(0, options).status();
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << message;
+    EXPECT_THAT(std::string(status.message()), HasSubstr(message));
+  }
+  for (int t = 0; t < 5; ++t) {
+    absl::StatusOr<VectorStepResult> a = vec->Step(Ints({1, 0, 1}));
+    absl::StatusOr<VectorStepResult> b = twin->Step(Ints({1, 0, 1}));
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->observations, b->observations) << "step " << t;
+  }
+}
+
 TEST(VectorEnvStepTest, StepBeforeResetIsAFailedPreconditionNamingTheCopy) {
   auto vec = MakeVec("Taxi-v3", 2);
   const absl::Status status = vec->Step(Ints({0, 0})).status();
