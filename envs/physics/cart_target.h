@@ -1,5 +1,6 @@
 // The exogenous signals of PendulumCart-v0: the moving target the cart must follow and the
-// schedule of disturbance pushes on the tip mass (the thesis's "20 N every few seconds").
+// schedule of disturbance pushes on the tip mass ("20 N every few seconds", as in the case study
+// that pendulum_cart.h reproduces).
 #ifndef GYMRPC_ENVS_PHYSICS_CART_TARGET_H_
 #define GYMRPC_ENVS_PHYSICS_CART_TARGET_H_
 

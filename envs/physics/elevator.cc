@@ -260,11 +260,13 @@ EnvSpec Spec(bool discrete) {
   return EnvSpec{
       .id = discrete ? kDiscreteId : kContinuousId,
       .description = absl::StrCat(
-          "The thesis' electromechanical elevator on Bullet: a motor, gearbox and traction "
-          "sheave move a car and counterweight; follow the position setpoint through floors "
-          "0-4-0-1-3 over 70 s while the load changes at every stop. Box(8) float32 "
-          "observations [setpoint, position, velocity, acceleration, min torque, max torque, "
-          "gear ratio, next setpoint]; ",
+          "An electromechanical elevator on Bullet, after the second case study of "
+          "Reinforcement Learning for Control of Mechatronic Systems (master's thesis, "
+          "Università Politecnica delle Marche): a motor, gearbox and traction sheave move a car "
+          "and counterweight; follow the position setpoint through floors 0-4-0-1-3 over 70 s "
+          "while the load changes at every stop. Box(8) float32 observations [setpoint, "
+          "position, velocity, acceleration, min torque, max torque, gear ratio, next "
+          "setpoint]; ",
           discrete ? "Discrete torque levels from -50 to 50 N m (torque_step 10: 11 levels)"
                    : "Box(1) motor torque in [-50, 50] N m (action_limit)",
           ". Reward -10 |position - setpoint| (optionally minus an acceleration penalty); mode "

@@ -1,5 +1,7 @@
-// Elevator-v0 and ElevatorDiscrete-v0: the electromechanical elevator of the thesis' second case
-// study (section 3.2), with the drive train in Bullet.
+// Elevator-v0 and ElevatorDiscrete-v0: an electromechanical elevator, the second case study of
+// *Reinforcement Learning for Control of Mechatronic Systems* (master's thesis, Università
+// Politecnica delle Marche, with Siemens Digital Industries Software), section 3.2, with the
+// drive train in Bullet.
 //
 // ## Description
 // An electric motor turns a shaft, a gearbox and a traction sheave; the rope over the sheave
@@ -32,7 +34,7 @@
 // L = action_limit (50 by default, the motor's limit).
 // ElevatorDiscrete-v0: Discrete(2 * L / torque_step + 1), action i is the torque
 // -L + i * torque_step: 11 levels [-50, -40, ..., 50] for the default 10 N m, 21 for 5 N m, as
-// the thesis' DQN used.
+// the case study's DQN agents used.
 // In mode "pid" the action is ignored (any valid action will do); in mode "residual" it is
 // added to the PID torque and the sum clipped to [-50, 50]. A residual agent usually wants a
 // small L: the PID already holds the car within millimetres, and with L = 50 an untrained
@@ -40,7 +42,8 @@
 // corrections the same way).
 //
 // ## Observation space
-// Box(float32, (8,)), the seven inputs of the thesis' interface block and the next setpoint:
+// Box(float32, (8,)): the seven inputs of the case study's interface block, and the next
+// setpoint:
 //   0 setpoint (m), in [lowest, highest] floor height
 //   1 car position: height of the car floor (m), in [lower_buffer - 0.5, upper_buffer + 0.5]
 //     (the buffers are 1 m beyond the lowest and highest floors; the 0.5 m is headroom for the
@@ -55,9 +58,9 @@
 //     current one it gives the setpoint's rate
 //
 // ## Rewards
-// -position_weight * |position - setpoint| after the step (the thesis: -10 |x - x_sp|), minus
-// acceleration_penalty when |acceleration| > acceleration_limit (the thesis added -10 above
-// 1 m/s^2 in 3.2.3; its code shows -5). The penalty is off by default (0).
+// -position_weight * |position - setpoint| after the step (the case study's -10 |x - x_sp|),
+// minus acceleration_penalty when |acceleration| > acceleration_limit (section 3.2.3 adds -10
+// above 1 m/s^2; the code that comes with it uses -5). The penalty is off by default (0).
 //
 // ## Starting state
 // The car at rest at floors[0]; passengers aboard uniform on {0..capacity} (or the reset option
@@ -67,8 +70,8 @@
 // the car, so in modes pid and residual the car does not lurch in the first period.
 //
 // ## Episode end
-// Never terminated; truncated after 700 steps of 0.1 s = 70 s (the registry's TimeLimit, the
-// thesis' T = 70 s). Reward threshold: none.
+// Never terminated; truncated after 700 steps of 0.1 s = 70 s (the registry's TimeLimit; the
+// case study's episode length T = 70 s). Reward threshold: none.
 //
 // ## Information
 // reset() and step() return {"pid_torque": what the reference PID commands this step (0 on
@@ -169,8 +172,9 @@ struct ElevatorConfig {
 
 class ElevatorEnv final : public EnvBase {
  public:
-  static constexpr double kControlPeriod = 0.1;  // s, the thesis' communication_time.
-  static constexpr double kMaxTorque = 50.0;     // N m.
+  // s between the agent's actions: the case study's communication_time.
+  static constexpr double kControlPeriod = 0.1;
+  static constexpr double kMaxTorque = 50.0;  // N m.
 
   explicit ElevatorEnv(ElevatorConfig config);
 

@@ -170,14 +170,16 @@ EnvSpec PendulumCartSpec() {
   return EnvSpec{
       .id = kId,
       .description =
-          "The thesis's inverted pendulum on a cart (Bullet): a cart on a finite rail carries a "
-          "pole with a tip mass and must follow a moving target (sine, square or fixed) while "
-          "20 N pushes hit the tip every few seconds. The force on the cart comes from the "
-          "agent (Box(-max_force, max_force, (1,))), a built-in cascade PID, or both "
-          "(residual). Observation: angle, angular velocity, position error, cart velocity, "
-          "target position and velocity. Reward: +1 per step inside an angle and position band "
-          "(the thesis's), or a continuous tracking cost. Terminates when the pole passes 45 "
-          "degrees or the cart leaves the rail; 1500 steps of 0.02 s.",
+          "An inverted pendulum on a cart (Bullet), after the first case study of Reinforcement "
+          "Learning for Control of Mechatronic Systems (master's thesis, Università Politecnica "
+          "delle Marche): a cart on a finite rail carries a pole with a tip mass and must follow "
+          "a moving target (sine, square or fixed) while 20 N pushes hit the tip every few "
+          "seconds. The force on the cart comes from the agent (Box(-max_force, max_force, "
+          "(1,))), a built-in cascade PID, or both (residual). Observation: angle, angular "
+          "velocity, position error, cart velocity, target position and velocity. Reward: +1 per "
+          "step inside an angle and position band (the case study's), or a continuous tracking "
+          "cost. Terminates when the pole passes 45 degrees or the cart leaves the rail; 1500 "
+          "steps of 0.02 s.",
       .max_episode_steps = 1500,
       .reward_threshold = std::nullopt,
       .render_modes = {"rgb_array"},

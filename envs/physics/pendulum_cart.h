@@ -1,14 +1,16 @@
-// PendulumCart-v0: the inverted pendulum on a cart that follows a moving target while pushes hit
-// the pole's tip, the first case study of the thesis on reinforcement learning for control
-// (section 3.1: a PID-controlled Amesim model, then Q-learning in place of and beside the PID).
+// PendulumCart-v0: an inverted pendulum on a cart that follows a moving target while pushes hit
+// the pole's tip. It reproduces the first case study of *Reinforcement Learning for Control of
+// Mechatronic Systems* (master's thesis, Università Politecnica delle Marche, with Siemens
+// Digital Industries Software), section 3.1: a PID-controlled Amesim model, then Q-learning in
+// place of and beside the PID.
 //
 // ## Description
 // A cart runs on a straight, frictionless rail of finite length and carries a pole on a hinge: a
 // uniform rod with a point mass at its tip. The cart must follow a target that moves along the
-// rail while keeping the pole upright, and every few seconds a 20 N horizontal push (the
-// thesis's disturbance) hits the tip mass for 0.1 s. The force on the cart comes from the agent,
-// from a built-in PID controller, or from both (`mode`), the thesis's three configurations:
-// "PID on, RL off", "PID off, RL on" and residual reinforcement learning.
+// rail while keeping the pole upright, and every few seconds a 20 N horizontal push (the case
+// study's disturbance) hits the tip mass for 0.1 s. The force on the cart comes from the agent,
+// from a built-in PID controller, or from both (`mode`): the three configurations the case
+// study compares, "PID on, RL off", "PID off, RL on" and residual reinforcement learning.
 //
 // Physics is Bullet's (a btMultiBody: prismatic cart, revolute rod, tip fixed to the rod; see
 // pendulum_cart_model.h), stepped at 1 ms, 20 internal steps per 0.02 s control step; the
@@ -48,7 +50,7 @@
 //
 // ## Rewards
 // Computed on the state after the step, with target and error at the new time.
-//   "band" (the thesis's): +1 when |theta| <= band_angle and |x - target| <= band_position,
+//   "band" (the case study's): +1 when |theta| <= band_angle and |x - target| <= band_position,
 //     else 0. The baseline agents are compared against, mode "pid" with the other defaults,
 //     returns 1000.6 of 1500 on average over seeds 0-9 (tests/unit/pendulum_cart_test.cc): it
 //     leaves the band after each push and lags the sine.
@@ -87,7 +89,8 @@
 // the position loop kept below the 3.2 rad/s right-half-plane zero sqrt(g S / J) (S, J: the pole's
 // first and second moments of mass about the hinge) that the cart-pole puts on the cart's response
 // (to move right it must first swing left). Following a 1 m sine of period 10 s, it lags by 0.13 m
-// RMS without pushes (the thesis's "small position error"). The gains suit the default masses;
+// RMS without pushes: the small position error the case study reports for its PID, which leaves
+// an agent something to improve on. The gains suit the default masses;
 // change them with the model.
 //
 // ## Arguments

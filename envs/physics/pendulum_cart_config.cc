@@ -77,7 +77,7 @@ std::vector<KwargSpec> PendulumCartKwargs() {
       Number("pid_max_angle_reference", d.pid.max_angle_reference, 0.0, kHalfPi,
              "limit of the position loop's output, the pole angle reference (rad)"),
       Choice("reward", "band", {"band", "tracking"},
-             "band: +1 per step inside the angle and position bands (the thesis's); tracking: "
+             "band: +1 per step inside the angle and position bands (the case study's); tracking: "
              "minus weighted squared angle, position error and force"),
       Number("band_angle", d.band_angle, 0.0, std::numbers::pi,
              "band reward: largest |angle| (rad) that scores"),

@@ -1,5 +1,6 @@
-// CascadePid: PendulumCart-v0's built-in controller, the thesis's two PIDs (one follows the
-// target, one keeps the pole up) as a cascade of two PidControllers.
+// CascadePid: PendulumCart-v0's built-in controller, the two PIDs of the case study it
+// reproduces (one follows the target, one keeps the pole up; see pendulum_cart.h) as a cascade
+// of two PidControllers.
 //
 //   outer (position): theta_ref = clamp(kp e + ki integral(e) + kd de/dt, +-max_angle_reference)
 //                     with e = target - x and de/dt = target_velocity - x_dot;

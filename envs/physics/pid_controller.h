@@ -1,5 +1,5 @@
 // PidController: the discrete PID that the physics environments use as their built-in baseline
-// controller (the thesis compares its agents against PID control).
+// controller (the case studies they reproduce judge their agents against PID control).
 #ifndef GYMRPC_ENVS_PHYSICS_PID_CONTROLLER_H_
 #define GYMRPC_ENVS_PHYSICS_PID_CONTROLLER_H_
 

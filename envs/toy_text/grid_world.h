@@ -1,4 +1,5 @@
-// GridWorld-v0: one configurable grid world for every grid of the lecture notes.
+// GridWorld-v0: one configurable grid world for the classic teaching grids: the 3x4 world, a 4x4
+// Q-learning world and a robot among mines.
 //
 // ## Description
 // An agent walks on a rectangular grid of cells towards a goal, avoiding pits (mines) and walls
@@ -6,19 +7,21 @@
 // top row first, one character per cell:
 //   S start (exactly one)   G goal (terminal)   P pit / mine (terminal)
 //   B power / battery       # wall              . empty
-// Four presets reproduce the notes' worlds: "3x4", the classic 3x4 world whose value table
-// (gamma 0.9) is V = 0.81 0.9 1 / 0.73 _ 0.9 / 0.66 0.73 0.81 0.73; "3x4-pit10", the same with
-// a -10 pit; "4x4", the Q-learning example; and "robot", the robot among mines of the second
-// notes:
+// Four presets: "3x4", the 4x3 world of Russell and Norvig's *Artificial Intelligence: A Modern
+// Approach*, whose value table with gamma 0.9 and no slip is V = 0.81 0.9 1 / 0.73 _ 0.9 /
+// 0.66 0.73 0.81 0.73, as in the lecture slides *Embedded AI – DRL for intelligent robotics*;
+// "3x4-pit10", the same with a -10 pit; "4x4", a Q-learning example; and "robot", a robot among
+// mines that may recharge on power cells:
 //   "3x4"         "4x4"      "robot" (5x5)
 //   ...G          S...       S.P..
 //   .#.P          ....       .B..P
 //   S...          ....       .P.B.
 //                 ...G       ...P.
 //                            P...G
-// The robot's layout is ours (the notes give only its rewards): five mines and two power
-// cells; its best path (Down, Right, Right, Down, Right, Right, Down, Down) takes both power
-// cells and returns 97 in 8 steps, against 93 for the best path that skips them.
+// The robot pays -1 a step, -100 a mine, +1 a power cell and gets +100 at the goal; its five
+// mines and two power cells are placed so that collecting power is worth a detour: the best
+// path (Down, Right, Right, Down, Right, Right, Down, Down) takes both power cells and returns 97
+// in 8 steps, against 93 for the best path that skips them.
 //
 // A move may slip: with probabilities slip = [forward, left, right, back] the agent moves in the
 // intended direction, 90 degrees to its left, 90 degrees to its right, or backwards (left and
@@ -60,10 +63,10 @@
 // | goal_reward  | double         | 1 / 1 / 10 / 100                                     |
 // | pit_reward   | double         | -1 / -10 / -10 / -100                                |
 // | power_reward | double         | 0 / 0 / 0 / 1                                        |
-// | slip         | list of double | [1, 0, 0, 0]; noisy notes' world: [0.8, 0.1, 0.1, 0] |
+// | slip         | list of double | [1, 0, 0, 0]; noisy 4x3 world: [0.8, 0.1, 0.1, 0]    |
 // A custom map has equal-length rows of at most 100 cells, at most 100 rows, only the
 // characters above, exactly one S, and a G or P cell reachable from S. slip has four values
-// >= 0 that sum to 1 (within 1e-9). Reset takes no options. Render modes: "ansi" (the grid,
+// >= 0 that sum to 1 (within 1e-9). Reset takes no options. Render mode: "ansi" (the grid,
 // the agent's cell highlighted in red, then a line with the last action as "  (Left)", empty
 // before the first step).
 //

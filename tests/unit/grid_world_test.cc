@@ -150,7 +150,7 @@ TEST(GridWorldTest, Default3x4LayoutSpacesAndRewards) {
   }
 }
 
-TEST(GridWorldTest, ValueIterationGivesTheSlidesTable) {
+TEST(GridWorldTest, ValueIterationGivesTheClassicValueTable) {
   // V = 0.81 0.9 1 / 0.73 _ 0.9 / 0.66 0.73 0.81 0.73 with gamma 0.9, for either pit.
   const std::vector<std::pair<int64_t, double>> expected = {
       {0, 0.81}, {1, 0.9},  {2, 1.0},   {4, 0.73},  {6, 0.9},

@@ -238,7 +238,7 @@ TEST(PendulumCartTest, PidFollowsASineWithASmallLagWithoutPushes) {
               run.rms_error, run.max_abs_angle);
   EXPECT_FALSE(run.terminated);
   EXPECT_LT(run.rms_error, 0.2);
-  EXPECT_GT(run.rms_error, 0.01);  // The thesis's small lag is real: room for an agent.
+  EXPECT_GT(run.rms_error, 0.01);  // The PID's small lag is real: room for an agent.
 }
 
 TEST(PendulumCartTest, PidBandBaseline) {
