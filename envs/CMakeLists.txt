@@ -7,6 +7,7 @@ add_library(gymrpc_envs
   render/ansi.cc
   render/canvas.cc
   time_limit.cc
+  toy_text/categorical_sample.cc
   toy_text/grid_world.cc
   toy_text/register_toy_text.cc
   toy_text/taxi.cc

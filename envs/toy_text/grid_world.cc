@@ -16,6 +16,7 @@
 #include "absl/strings/string_view.h"
 #include "common/status_macros.h"
 #include "envs/render/ansi.h"
+#include "envs/toy_text/categorical_sample.h"
 
 namespace gymrpc::envs {
 namespace {
@@ -188,18 +189,7 @@ class GridWorld final : public EnvBase {
   absl::StatusOr<StepResult> Step(const Tensor& action) override {
     const int64_t a = action.AsInt64(0);
     const std::vector<Transition>& outcomes = model_.outcomes(state_, a);
-    // Gymnasium's categorical_sample: argmax(cumsum(probs) > u), 0 when nothing exceeds u.
-    const double u = rng().Uniform();
-    size_t chosen = 0;
-    double cumulative = 0.0;
-    for (size_t i = 0; i < outcomes.size(); ++i) {
-      cumulative += outcomes[i].probability;
-      if (cumulative > u) {
-        chosen = i;
-        break;
-      }
-    }
-    const Transition& t = outcomes[chosen];
+    const Transition& t = outcomes[CategoricalSample(outcomes, rng())];
     state_ = t.next_state;
     last_action_ = static_cast<int>(a);
     return StepResult{Tensor::Scalar(t.next_state), t.reward, t.terminated, false,

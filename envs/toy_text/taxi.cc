@@ -8,6 +8,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/string_view.h"
 #include "envs/render/ansi.h"
+#include "envs/toy_text/categorical_sample.h"
 
 namespace gymrpc::envs {
 namespace {
@@ -121,18 +122,6 @@ std::vector<Transition> RainyOutcomes(const TaxiState& s, int action) {
   return {to(intended, 0.8), to(first_slip, 0.1), to(second_slip, 0.1)};
 }
 
-// Gymnasium's categorical_sample, argmax(cumsum(probs) > u): the first index whose running sum
-// exceeds u, or 0 when rounding leaves the total below u (argmax of all-false).
-size_t CategoricalSample(const std::vector<double>& probs, Rng& rng) {
-  const double u = rng.Uniform();
-  double cumulative = 0.0;
-  for (size_t i = 0; i < probs.size(); ++i) {
-    cumulative += probs[i];
-    if (cumulative > u) return i;
-  }
-  return 0;
-}
-
 Struct Info(double prob, int64_t observation) {
   List mask;
   for (int bit : TaxiActionMask(observation)) mask.emplace_back(bit);
@@ -191,9 +180,7 @@ ResetResult TaxiEnv::StartEpisode(const Kwargs&) {
 absl::StatusOr<StepResult> TaxiEnv::Step(const Tensor& action_tensor) {
   const int64_t action = action_tensor.AsInt64(0);
   const std::vector<Transition>& outcomes = model_.outcomes(state_, action);
-  std::vector<double> probs;
-  for (const Transition& t : outcomes) probs.push_back(t.probability);
-  const Transition& taken = outcomes[CategoricalSample(probs, rng())];
+  const Transition& taken = outcomes[CategoricalSample(outcomes, rng())];
   last_action_ = action;
 
   int64_t next = taken.next_state;
