@@ -9,6 +9,7 @@ add_library(gymrpc_envs
   time_limit.cc
   toy_text/categorical_sample.cc
   toy_text/grid_world.cc
+  toy_text/grid_world_config.cc
   toy_text/register_toy_text.cc
   toy_text/taxi.cc
   vector_env.cc
