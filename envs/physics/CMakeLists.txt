@@ -6,6 +6,7 @@ add_library(gymrpc_physics
   cart_pole_render.cc
   cart_target.cc
   elevator.cc
+  elevator_config.cc
   elevator_model.cc
   elevator_render.cc
   floor_schedule.cc

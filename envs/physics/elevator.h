@@ -132,6 +132,7 @@
 #include "absl/status/statusor.h"
 #include "envs/env.h"
 #include "envs/kwargs.h"
+#include "envs/physics/elevator_config.h"
 #include "envs/physics/elevator_model.h"
 #include "envs/physics/floor_schedule.h"
 #include "envs/physics/pid_controller.h"
@@ -144,37 +145,10 @@ EnvSpec ElevatorDiscreteSpec();
 absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs);
 absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs);
 
-enum class ElevatorMode { kAgent, kPid, kResidual };
-
-// Everything MakeElevator reads from the kwargs.
-struct ElevatorConfig {
-  ElevatorMode mode = ElevatorMode::kAgent;
-  std::vector<double> floors = {0, 4, 0, 1, 3};
-  double floor_height = 3.0;
-  double dwell_time = 5.0;
-  // s for the passengers of a stop to cross the doors (at most half the dwell is used).
-  double boarding_time = 2.0;
-  SetpointProfile profile = SetpointProfile::kTrapezoid;
-  double setpoint_speed = 1.0;
-  double setpoint_acceleration = 0.5;
-  double passenger_mass = 75.0;
-  int capacity = 8;
-  double gear_ratio = 20.0;
-  double position_weight = 10.0;
-  double acceleration_penalty = 0.0;
-  double acceleration_limit = 1.0;
-  PidController::Gains pid = {800.0, 1200.0, 120.0};
-  // The action's bound, N m (the torque, or the correction in residual mode).
-  double action_limit = 50.0;
-  // Discrete torque levels; empty for the continuous Box action.
-  std::vector<double> torque_levels;
-};
-
 class ElevatorEnv final : public EnvBase {
  public:
   // s between the agent's actions: the case study's communication_time.
   static constexpr double kControlPeriod = 0.1;
-  static constexpr double kMaxTorque = 50.0;  // N m.
 
   explicit ElevatorEnv(ElevatorConfig config);
 
