@@ -39,7 +39,8 @@ struct EnvSpec {
   std::optional<double> reward_threshold;
   std::vector<std::string> render_modes;  // "ansi", "rgb_array".
   std::vector<KwargSpec> kwargs;
-  // The options reset() accepts, validated as kwargs are.
+  // The options reset() accepts: OrderEnforcing validates them as kwargs are (except that a null
+  // is refused rather than defaulted), and the environment reads them with these defaults.
   std::vector<KwargSpec> reset_options;
 };
 

@@ -50,7 +50,7 @@
 // Of these only sutton_barto_reward is a gymnasium.make keyword; kinematics_integrator is an
 // attribute of Gymnasium's env, and continuous is ours.
 // Render mode "rgb_array": Gymnasium's 600x400 frame (white background, black track line and
-// cart, brown pole, blue-grey axle; 125 pixels per metre).
+// cart, brown pole, blue-grey axle; 125 pixels per metre), drawn in cart_pole_render.cc.
 //
 // ## Version history
 // - v1: max_episode_steps 500, reward threshold 475; sutton_barto_reward (Gymnasium 1.0.0a2).

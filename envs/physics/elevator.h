@@ -81,6 +81,7 @@
 // "target_floor": floors[floor_index], "time": s since reset}.
 //
 // ## Arguments
+// Declared, and checked together, in elevator_config.h.
 // - mode (string, "agent"): "agent" (the action is the torque), "pid" (the reference PID on the
 //   position, limited to +-50 N m, drives; the action is ignored) or "residual" (PID + action).
 //   The PID: T = kp e + ki integral(e) + kd e', with e = setpoint - position and e' = the

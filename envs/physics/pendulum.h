@@ -43,7 +43,8 @@
 // difference of about 1e-7).
 // Render mode "rgb_array": Gymnasium's 500x500 frame (white background, red rod with round
 // ends, black axle; 2.2 m from the centre to each edge) with an arc arrow at the pivot showing
-// the last torque (Gymnasium draws an image there), its radius proportional to |u|.
+// the last torque (Gymnasium draws an image there), its radius proportional to |u|; drawn in
+// pendulum_render.cc.
 //
 // ## Version history
 // - v1: simpler equations, no change in behaviour.

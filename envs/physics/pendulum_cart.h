@@ -123,10 +123,10 @@
 // | tracking_force_weight        | double | 0.01     | per (force / max_force)^2                 |
 // | tracking_termination_penalty | double | 100      | extra cost of a terminating step          |
 // | initial_angle_range          | double | 0.05     | rad and rad/s, below angle_limit          |
-// Bounds are in PendulumCartSpec(). Cross-field rules: target_amplitude < rail_length / 2;
-// disturbance_interval * (1 - disturbance_jitter) >= disturbance_duration while
+// Bounds are in PendulumCartKwargs() (pendulum_cart_config.h). Cross-field rules: target_amplitude
+// < rail_length / 2; disturbance_interval * (1 - disturbance_jitter) >= disturbance_duration while
 // disturbance_force > 0 (pushes never overlap); initial_angle_range < angle_limit.
-// Render modes: "rgb_array", 600x400 frames: rail with end stops, cart, pole, tip mass, the
+// Render mode: "rgb_array", 600x400 frames: rail with end stops, cart, pole, tip mass, the
 // target as a green marker on the rail, and a red arrow at the tip while a push acts.
 //
 // ## Version history
