@@ -17,11 +17,13 @@
 // ## Reset(seed, options, mask)
 // Copy i is reset with seed + i: the copies differ, yet one seed reproduces all of them (copy i
 // is, bit for bit, a single environment reset with seed + i). Without a seed, each copy's
-// generator goes on. `options` go to every copy reset. A mask (Gymnasium's
-// options["reset_mask"], meant for kDisabled but allowed in every mode) resets only the copies
-// it marks, still with seed + i, and clears their pending autoreset; the others keep their last
-// observation in the returned tensor (zeros before their first reset, as in Gymnasium's buffer)
-// and get an empty info. The mask has N entries, at least one true (InvalidArgument otherwise).
+// generator goes on. `options` go to every copy reset, whose OrderEnforcing checks them against
+// the spec, so bad ones are refused as one environment refuses them ("copy 0: " before the
+// message) and change nothing. A mask (Gymnasium's options["reset_mask"], meant for kDisabled
+// but allowed in every mode) resets only the copies it marks, still with seed + i, and clears
+// their pending autoreset; the others keep their last observation in the returned tensor (zeros
+// before their first reset, as in Gymnasium's buffer) and get an empty info. The mask has N
+// entries, at least one true (InvalidArgument otherwise).
 //
 // ## Step(actions)
 // Everything is checked before any copy moves, so that a refused call changes nothing: every
