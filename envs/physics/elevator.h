@@ -1,5 +1,7 @@
-// Elevator-v0 and ElevatorDiscrete-v0: the electromechanical elevator of the thesis' second case
-// study (section 3.2), with the drive train in Bullet.
+// Elevator-v0 and ElevatorDiscrete-v0: an electromechanical elevator, the second case study of
+// *Reinforcement Learning for Control of Mechatronic Systems* (master's thesis, Università
+// Politecnica delle Marche, with Siemens Digital Industries Software), section 3.2, with the
+// drive train in Bullet.
 //
 // ## Description
 // An electric motor turns a shaft, a gearbox and a traction sheave; the rope over the sheave
@@ -32,7 +34,7 @@
 // L = action_limit (50 by default, the motor's limit).
 // ElevatorDiscrete-v0: Discrete(2 * L / torque_step + 1), action i is the torque
 // -L + i * torque_step: 11 levels [-50, -40, ..., 50] for the default 10 N m, 21 for 5 N m, as
-// the thesis' DQN used.
+// the case study's DQN agents used.
 // In mode "pid" the action is ignored (any valid action will do); in mode "residual" it is
 // added to the PID torque and the sum clipped to [-50, 50]. A residual agent usually wants a
 // small L: the PID already holds the car within millimetres, and with L = 50 an untrained
@@ -40,7 +42,8 @@
 // corrections the same way).
 //
 // ## Observation space
-// Box(float32, (8,)), the seven inputs of the thesis' interface block and the next setpoint:
+// Box(float32, (8,)): the seven inputs of the case study's interface block, and the next
+// setpoint:
 //   0 setpoint (m), in [lowest, highest] floor height
 //   1 car position: height of the car floor (m), in [lower_buffer - 0.5, upper_buffer + 0.5]
 //     (the buffers are 1 m beyond the lowest and highest floors; the 0.5 m is headroom for the
@@ -55,9 +58,9 @@
 //     current one it gives the setpoint's rate
 //
 // ## Rewards
-// -position_weight * |position - setpoint| after the step (the thesis: -10 |x - x_sp|), minus
-// acceleration_penalty when |acceleration| > acceleration_limit (the thesis added -10 above
-// 1 m/s^2 in 3.2.3; its code shows -5). The penalty is off by default (0).
+// -position_weight * |position - setpoint| after the step (the case study's -10 |x - x_sp|),
+// minus acceleration_penalty when |acceleration| > acceleration_limit (section 3.2.3 adds -10
+// above 1 m/s^2; the code that comes with it uses -5). The penalty is off by default (0).
 //
 // ## Starting state
 // The car at rest at floors[0]; passengers aboard uniform on {0..capacity} (or the reset option
@@ -67,8 +70,8 @@
 // the car, so in modes pid and residual the car does not lurch in the first period.
 //
 // ## Episode end
-// Never terminated; truncated after 700 steps of 0.1 s = 70 s (the registry's TimeLimit, the
-// thesis' T = 70 s). Reward threshold: none.
+// Never terminated; truncated after 700 steps of 0.1 s = 70 s (the registry's TimeLimit; the
+// case study's episode length T = 70 s). Reward threshold: none.
 //
 // ## Information
 // reset() and step() return {"pid_torque": what the reference PID commands this step (0 on
@@ -78,6 +81,7 @@
 // "target_floor": floors[floor_index], "time": s since reset}.
 //
 // ## Arguments
+// Declared, and checked together, in elevator_config.h.
 // - mode (string, "agent"): "agent" (the action is the torque), "pid" (the reference PID on the
 //   position, limited to +-50 N m, drives; the action is ignored) or "residual" (PID + action).
 //   The PID: T = kp e + ki integral(e) + kd e', with e = setpoint - position and e' = the
@@ -129,6 +133,7 @@
 #include "absl/status/statusor.h"
 #include "envs/env.h"
 #include "envs/kwargs.h"
+#include "envs/physics/elevator_config.h"
 #include "envs/physics/elevator_model.h"
 #include "envs/physics/floor_schedule.h"
 #include "envs/physics/pid_controller.h"
@@ -138,47 +143,18 @@ namespace gymrpc::envs {
 
 EnvSpec ElevatorSpec();
 EnvSpec ElevatorDiscreteSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs,
-                                                  const std::string& render_mode);
-absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs,
-                                                          const std::string& render_mode);
-
-enum class ElevatorMode { kAgent, kPid, kResidual };
-
-// Everything MakeElevator reads from the kwargs.
-struct ElevatorConfig {
-  ElevatorMode mode = ElevatorMode::kAgent;
-  std::vector<double> floors = {0, 4, 0, 1, 3};
-  double floor_height = 3.0;
-  double dwell_time = 5.0;
-  // s for the passengers of a stop to cross the doors (at most half the dwell is used).
-  double boarding_time = 2.0;
-  SetpointProfile profile = SetpointProfile::kTrapezoid;
-  double setpoint_speed = 1.0;
-  double setpoint_acceleration = 0.5;
-  double passenger_mass = 75.0;
-  int capacity = 8;
-  double gear_ratio = 20.0;
-  double position_weight = 10.0;
-  double acceleration_penalty = 0.0;
-  double acceleration_limit = 1.0;
-  PidController::Gains pid = {800.0, 1200.0, 120.0};
-  // The action's bound, N m (the torque, or the correction in residual mode).
-  double action_limit = 50.0;
-  // Discrete torque levels; empty for the continuous Box action.
-  std::vector<double> torque_levels;
-};
+absl::StatusOr<std::unique_ptr<Env>> MakeElevator(const Kwargs& kwargs);
+absl::StatusOr<std::unique_ptr<Env>> MakeElevatorDiscrete(const Kwargs& kwargs);
 
 class ElevatorEnv final : public EnvBase {
  public:
-  static constexpr double kControlPeriod = 0.1;  // s, the thesis' communication_time.
-  static constexpr double kMaxTorque = 50.0;     // N m.
+  // s between the agent's actions: the case study's communication_time.
+  static constexpr double kControlPeriod = 0.1;
 
-  ElevatorEnv(ElevatorConfig config, std::string render_mode);
+  explicit ElevatorEnv(ElevatorConfig config);
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
@@ -191,6 +167,8 @@ class ElevatorEnv final : public EnvBase {
   const ElevatorModel& model() const { return *model_; }
 
  private:
+  absl::Status CheckResetOptions(const Kwargs& options) const override;
+  ResetResult StartEpisode(const Kwargs& options) override;
   std::string id() const;
   double LoadAt(double time) const;  // kg aboard at `time` (s since reset).
   // The motor torque that holds the car still with `load` kg aboard.

@@ -1,14 +1,16 @@
-// PendulumCart-v0: the inverted pendulum on a cart that follows a moving target while pushes hit
-// the pole's tip, the first case study of the thesis on reinforcement learning for control
-// (section 3.1: a PID-controlled Amesim model, then Q-learning in place of and beside the PID).
+// PendulumCart-v0: an inverted pendulum on a cart that follows a moving target while pushes hit
+// the pole's tip. It reproduces the first case study of *Reinforcement Learning for Control of
+// Mechatronic Systems* (master's thesis, Università Politecnica delle Marche, with Siemens
+// Digital Industries Software), section 3.1: a PID-controlled Amesim model, then Q-learning in
+// place of and beside the PID.
 //
 // ## Description
 // A cart runs on a straight, frictionless rail of finite length and carries a pole on a hinge: a
 // uniform rod with a point mass at its tip. The cart must follow a target that moves along the
-// rail while keeping the pole upright, and every few seconds a 20 N horizontal push (the
-// thesis's disturbance) hits the tip mass for 0.1 s. The force on the cart comes from the agent,
-// from a built-in PID controller, or from both (`mode`), the thesis's three configurations:
-// "PID on, RL off", "PID off, RL on" and residual reinforcement learning.
+// rail while keeping the pole upright, and every few seconds a 20 N horizontal push (the case
+// study's disturbance) hits the tip mass for 0.1 s. The force on the cart comes from the agent,
+// from a built-in PID controller, or from both (`mode`): the three configurations the case
+// study compares, "PID on, RL off", "PID off, RL on" and residual reinforcement learning.
 //
 // Physics is Bullet's (a btMultiBody: prismatic cart, revolute pole of rod and tip mass; see
 // pendulum_cart_model.h), stepped at 10 ms, 2 internal steps per 0.02 s control step; the
@@ -48,7 +50,7 @@
 //
 // ## Rewards
 // Computed on the state after the step, with target and error at the new time.
-//   "band" (the thesis's): +1 when |theta| <= band_angle and |x - target| <= band_position,
+//   "band" (the case study's): +1 when |theta| <= band_angle and |x - target| <= band_position,
 //     else 0. The baseline agents are compared against, mode "pid" with the other defaults,
 //     returns 1002.5 of 1500 on average over seeds 0-9 (tests/unit/pendulum_cart_test.cc): it
 //     leaves the band after each push and lags the sine.
@@ -87,7 +89,8 @@
 // the position loop kept below the 3.2 rad/s right-half-plane zero sqrt(g S / J) (S, J: the pole's
 // first and second moments of mass about the hinge) that the cart-pole puts on the cart's response
 // (to move right it must first swing left). Following a 1 m sine of period 10 s, it lags by 0.13 m
-// RMS without pushes (the thesis's "small position error"). The gains suit the default masses;
+// RMS without pushes: the small position error the case study reports for its PID, which leaves
+// an agent something to improve on. The gains suit the default masses;
 // change them with the model.
 //
 // ## Arguments
@@ -120,10 +123,10 @@
 // | tracking_force_weight        | double | 0.01     | per (force / max_force)^2                 |
 // | tracking_termination_penalty | double | 100      | extra cost of a terminating step          |
 // | initial_angle_range          | double | 0.05     | rad and rad/s, below angle_limit          |
-// Bounds are in PendulumCartSpec(). Cross-field rules: target_amplitude < rail_length / 2;
-// disturbance_interval * (1 - disturbance_jitter) >= disturbance_duration while
+// Bounds are in PendulumCartKwargs() (pendulum_cart_config.h). Cross-field rules: target_amplitude
+// < rail_length / 2; disturbance_interval * (1 - disturbance_jitter) >= disturbance_duration while
 // disturbance_force > 0 (pushes never overlap); initial_angle_range < angle_limit.
-// Render modes: "rgb_array", 600x400 frames: rail with end stops, cart, pole, tip mass, the
+// Render mode: "rgb_array", 600x400 frames: rail with end stops, cart, pole, tip mass, the
 // target as a green marker on the rail, and a red arrow at the tip while a push acts.
 //
 // ## Version history
@@ -148,18 +151,16 @@
 namespace gymrpc::envs {
 
 EnvSpec PendulumCartSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakePendulumCart(const Kwargs& kwargs,
-                                                      const std::string& render_mode);
+absl::StatusOr<std::unique_ptr<Env>> MakePendulumCart(const Kwargs& kwargs);
 
 class PendulumCartEnv final : public EnvBase {
  public:
   static constexpr double kControlPeriod = 0.02;  // s
 
-  PendulumCartEnv(const PendulumCartConfig& config, std::string render_mode);
+  explicit PendulumCartEnv(const PendulumCartConfig& config);
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t> seed, const Struct& options) override;
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
@@ -168,6 +169,8 @@ class PendulumCartEnv final : public EnvBase {
   const PendulumCartConfig& config() const { return config_; }
 
  private:
+  absl::Status CheckResetOptions(const Kwargs& options) const override;
+  ResetResult StartEpisode(const Kwargs& options) override;
   Tensor Observation(const PendulumCartState& s, const Target& target) const;
   double Reward(const PendulumCartState& s, const Target& target, double force,
                 bool terminated) const;
