@@ -32,7 +32,26 @@ TEST_F(RemoteEnvTest, ListEnvsDescribesEveryEnvironment) {
     EXPECT_THAT(spec.render_modes(), ::testing::ElementsAre("ansi"));
     EXPECT_TRUE(spec.has_transition_model());
     EXPECT_FALSE(spec.description().empty());
+    EXPECT_EQ(spec.reset_options_size(), 0);
   }
+}
+
+TEST_F(RemoteEnvTest, ListEnvsPublishesEachEnvironmentsResetOptions) {
+  absl::StatusOr<std::vector<v1::EnvSpec>> specs = ListEnvs(*channel_);
+  ASSERT_TRUE(specs.ok()) << specs.status();
+  bool found = false;
+  for (const v1::EnvSpec& spec : *specs) {
+    if (spec.id() != "CartPole-v1") continue;
+    found = true;
+    ASSERT_EQ(spec.reset_options_size(), 2);
+    EXPECT_EQ(spec.reset_options(0).name(), "low");
+    EXPECT_EQ(spec.reset_options(0).type(), v1::KWARG_TYPE_DOUBLE);
+    EXPECT_EQ(spec.reset_options(0).default_value().number_value(), -0.05);
+    EXPECT_EQ(spec.reset_options(1).name(), "high");
+    EXPECT_EQ(spec.reset_options(1).default_value().number_value(), 0.05);
+    EXPECT_FALSE(spec.reset_options(1).description().empty());
+  }
+  EXPECT_TRUE(found);
 }
 
 TEST_F(RemoteEnvTest, TaxiOverTheWireMatchesTaxiInProcess) {
