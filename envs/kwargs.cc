@@ -68,7 +68,8 @@ absl::Status CheckNumber(absl::string_view env_id, ArgumentKind kind, const Kwar
 absl::Status CheckValue(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec,
                         const Value& v) {
   if (!HasType(v, spec.type)) {
-    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), " must be a ",
+    const char* article = spec.type == KwargType::kInt ? " must be an " : " must be a ";
+    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), article,
                                                    KwargTypeName(spec.type), ", got ",
                                                    v.DebugString(), " (", v.kind_name(), ")"));
   }

@@ -55,9 +55,14 @@ std::string ElevatorEnv::id() const {
 }
 
 absl::Status ElevatorEnv::CheckResetOptions(const Kwargs& options) const {
-  if (!options.WasGiven("passengers") || options.GetInt("passengers") <= config_.capacity) {
-    return absl::OkStatus();
+  if (!options.WasGiven("passengers")) return absl::OkStatus();
+  if (!config_.stop_passengers.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        id(),
+        ": reset option 'passengers' cannot be given when kwarg 'stop_passengers' fixes "
+        "the passengers of every stop"));
   }
+  if (options.GetInt("passengers") <= config_.capacity) return absl::OkStatus();
   return absl::InvalidArgumentError(
       absl::StrCat(id(), ": reset option 'passengers' must be an integer in [0, ", config_.capacity,
                    "] (the capacity), got ", options.GetInt("passengers")));
@@ -68,7 +73,11 @@ ResetResult ElevatorEnv::StartEpisode(const Kwargs& options) {
       options.WasGiven("passengers")
           ? std::optional<int>(static_cast<int>(options.GetInt("passengers")))
           : std::nullopt;
-  passengers_.emplace(static_cast<int>(config_.floors.size()), config_.capacity, initial, rng());
+  if (config_.stop_passengers.empty()) {
+    passengers_.emplace(static_cast<int>(config_.floors.size()), config_.capacity, initial, rng());
+  } else {
+    passengers_.emplace(config_.stop_passengers);
+  }
   model_ = std::make_unique<ElevatorModel>(drive_, schedule_.Height(0), LoadAt(0.0));
   // The drive weighs the load before the brake lifts and pre-torques with what holds it, as
   // elevator drives do: without it the car would drop or rise at up to 2.1 m/s^2 in the first
@@ -108,6 +117,7 @@ absl::StatusOr<StepResult> ElevatorEnv::Step(const Tensor& action) {
 
   const double error = std::abs(model_->car_position() - schedule_.At(next_time).position);
   double reward = -config_.position_weight * error;
+  if (config_.reward == ElevatorReward::kRounded) reward = std::round(reward);
   if (std::abs(acceleration_) > config_.acceleration_limit) reward -= config_.acceleration_penalty;
   return StepResult{Observation(), reward, false, false, Info(pid_torque, torque)};
 }

@@ -59,13 +59,17 @@
 //
 // ## Rewards
 // -position_weight * |position - setpoint| after the step (the case study's -10 |x - x_sp|),
-// minus acceleration_penalty when |acceleration| > acceleration_limit (section 3.2.3 adds -10
-// above 1 m/s^2; the code that comes with it uses -5). The penalty is off by default (0).
+// rounded to a whole number with reward "rounded" (the case study's DQN code computes
+// -round(10 |x - x_sp|)), minus acceleration_penalty when |acceleration| > acceleration_limit
+// (section 3.2.3 adds -10 above 1 m/s^2; the code that comes with it uses -5). The penalty is
+// off by default (0).
 //
 // ## Starting state
 // The car at rest at floors[0]; passengers aboard uniform on {0..capacity} (or the reset option
 // "passengers", an integer in [0, capacity]); the passengers at every later stop are drawn at
-// reset too, so the loads depend on the seed only. No other reset option is accepted. The drive
+// reset too, so the loads depend on the seed only. With the kwarg stop_passengers the counts of
+// every stop are fixed instead, the same every episode, and nothing is drawn. No other reset
+// option is accepted. The drive
 // weighs the load before it starts: the reference PID's integral starts at the torque that holds
 // the car, so in modes pid and residual the car does not lurch in the first period.
 //
@@ -100,8 +104,11 @@
 //   [0.05, 5]) m/s^2: the trapezoid's cruise speed and ramps (they also time the step profile)
 // - passenger_mass (double, 75, in [0, 200]) kg and capacity (int, 8, in [0, 20]) passengers;
 //   the counterweight balances the car half full
+// - stop_passengers (list of double, [], whole numbers in [0, capacity], one per floor): the
+//   passengers aboard at the start and after each stop, fixed; empty: drawn from the seed
 // - gear_ratio (double, 20, in [1, 100]); 50 N m must hold the full car: 50 gear_ratio / 0.2 >
 //   capacity passenger_mass g / 2, else InvalidArgument
+// - reward (string, "continuous"): "continuous" or "rounded" (above)
 // - position_weight (double, 10, in [0, 1000]); acceleration_penalty (double, 0, in [0, 1000]);
 //   acceleration_limit (double, 1, in [0, 100]) m/s^2
 // - pid_kp (double, 800), pid_ki (double, 1200), pid_kd (double, 120), each in [0, 10000]:
@@ -114,6 +121,21 @@
 // it stays within 0.021 m of each floor through every dwell, load changes included, and its
 // acceleration stays under 0.91 m/s^2): the
 // baseline agents are compared against.
+//
+// ## The case study's set-up
+// The defaults draw new loads every episode, which asks a policy to hold any load at any stop:
+// a harder task than the case study's, and the one a user of an elevator wants solved. The case
+// study's own environment had one car mass per stop, the same in every episode, a fixed start
+// and its rewards; these kwargs give it (the masses are not published, so the counts are ours,
+// chosen to need every holding torque from -22 to +29 N m, balanced at 4 aboard):
+//   stop_passengers=[2,6,1,8,4]                              fixed loads, fixed start
+//   reward=rounded                                          its DQN code's -round(10 |e|)
+//   acceleration_penalty=10 (or 5), acceleration_limit=1    section 3.2.3's penalty
+//   torque_step=10 (11 levels) or 5 (21 levels)             ElevatorDiscrete-v0, its DQN grid
+// DDPG in the case study used the continuous reward and the continuous action (Elevator-v0).
+// Its observation stacked two steps of the interface block's inputs: gymrpc-train
+// --frame_stack=2.
+//
 // Render mode "rgb_array": a 600x400 frame of the shaft (grey) with a line per floor and one
 // tick per floor above the lowest, the car (blue, its floor at its position), the counterweight
 // (dark grey), the rope over the sheave (its spoke turns with it), the motor, and the setpoint

@@ -68,7 +68,21 @@ std::vector<KwargSpec> ElevatorKwargs(bool discrete) {
        .description = "most passengers aboard; the counterweight balances the car half full",
        .min = 0.0,
        .max = 20.0},
+      {.name = "stop_passengers",
+       .type = KwargType::kDoubleList,
+       .default_value = Value(List{}),
+       .description = "passengers aboard at the start and after each stop, one whole number in "
+                      "[0, capacity] per floor, the same every episode (then the reset option "
+                      "'passengers' is refused); empty: drawn at reset from the seed",
+       .min = 0.0,
+       .max = 20.0},
       number("gear_ratio", defaults.gear_ratio, 1.0, 100.0, "motor turns per sheave turn"),
+      {.name = "reward",
+       .type = KwargType::kString,
+       .default_value = Value("continuous"),
+       .description = "continuous: -position_weight * |position error|; rounded: that rounded "
+                      "to a whole number (the acceleration penalty is subtracted after)",
+       .choices = {"continuous", "rounded"}},
       number("position_weight", defaults.position_weight, 0.0, 1000.0,
              "reward -position_weight * |position error|"),
       number("acceleration_penalty", defaults.acceleration_penalty, 0.0, 1000.0,
@@ -123,6 +137,19 @@ absl::StatusOr<ElevatorConfig> ElevatorConfigFromKwargs(const Kwargs& kwargs, bo
   config.setpoint_acceleration = kwargs.GetDouble("setpoint_acceleration");
   config.passenger_mass = kwargs.GetDouble("passenger_mass");
   config.capacity = static_cast<int>(kwargs.GetInt("capacity"));
+  for (double count : kwargs.GetDoubleList("stop_passengers")) {
+    if (count != std::trunc(count) || count > config.capacity) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          id, ": kwarg 'stop_passengers' takes whole numbers in [0, capacity = ", config.capacity,
+          "], got ", count));
+    }
+    config.stop_passengers.push_back(static_cast<int>(count));
+  }
+  if (!config.stop_passengers.empty() && config.stop_passengers.size() != config.floors.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(id, ": kwarg 'stop_passengers' needs one count per floor (",
+                     config.floors.size(), " for 'floors'), got ", config.stop_passengers.size()));
+  }
   config.gear_ratio = kwargs.GetDouble("gear_ratio");
   const ElevatorDriveTrain drive = ElevatorDriveTrainFor(config);
   const double max_force = kElevatorMaxTorque * config.gear_ratio / drive.sheave_radius;
@@ -136,6 +163,8 @@ absl::StatusOr<ElevatorConfig> ElevatorConfigFromKwargs(const Kwargs& kwargs, bo
                      " N unbalanced, but 'gear_ratio' ", config.gear_ratio, " gives only ",
                      max_force, " N at the car; lower the load or raise the gear ratio"));
   }
+  config.reward = kwargs.GetString("reward") == "rounded" ? ElevatorReward::kRounded
+                                                          : ElevatorReward::kContinuous;
   config.position_weight = kwargs.GetDouble("position_weight");
   config.acceleration_penalty = kwargs.GetDouble("acceleration_penalty");
   config.acceleration_limit = kwargs.GetDouble("acceleration_limit");

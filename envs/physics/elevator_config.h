@@ -21,6 +21,11 @@ inline constexpr double kElevatorMaxTorque = 50.0;
 
 enum class ElevatorMode { kAgent, kPid, kResidual };
 
+// How the position error becomes the reward: -position_weight * |error| (continuous), or that
+// rounded to the nearest whole number (rounded, what the DQN code of the elevator study in
+// *Reinforcement Learning for Control of Mechatronic Systems*, section 3.2.2, computes).
+enum class ElevatorReward { kContinuous, kRounded };
+
 // Everything the environments read from their kwargs; the defaults are the kwargs' defaults.
 struct ElevatorConfig {
   ElevatorMode mode = ElevatorMode::kAgent;
@@ -34,7 +39,11 @@ struct ElevatorConfig {
   double setpoint_acceleration = 0.5;
   double passenger_mass = 75.0;
   int capacity = 8;
+  // Passengers aboard at the start and after each stop, one per floor, the same every episode;
+  // empty: drawn at reset from the seed.
+  std::vector<int> stop_passengers;
   double gear_ratio = 20.0;
+  ElevatorReward reward = ElevatorReward::kContinuous;
   double position_weight = 10.0;
   double acceleration_penalty = 0.0;
   double acceleration_limit = 1.0;

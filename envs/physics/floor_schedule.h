@@ -15,12 +15,14 @@
 // uniform on {0..capacity - n + leaving}; the load is passengers * passenger_mass. They cross
 // the doors one after another, not all in one instant: over a boarding duration the count aboard
 // moves linearly from the old to the new (a load step of several passengers in one instant would
-// jolt the car harder than any controller could answer, at up to 2.9 m/s^2).
+// jolt the car harder than any controller could answer, at up to 2.9 m/s^2). The counts may also
+// be fixed, the same every episode.
 #ifndef GYMRPC_ENVS_PHYSICS_FLOOR_SCHEDULE_H_
 #define GYMRPC_ENVS_PHYSICS_FLOOR_SCHEDULE_H_
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "common/rng.h"
@@ -75,6 +77,9 @@ class PassengerSchedule {
   // Draws the counts: `initial` if given (0 <= initial <= capacity), else uniform on
   // {0..capacity}, then leaving and boarding at each of the num_floors - 1 later stops.
   PassengerSchedule(int num_floors, int capacity, std::optional<int> initial, Rng& rng);
+  // Fixed counts, one per floor of the schedule: counts[0] aboard at the start, counts[i] after
+  // the stop at floors[i]. Draws nothing.
+  explicit PassengerSchedule(std::vector<int> counts) : counts_(std::move(counts)) {}
 
   // Passengers aboard at time t under `schedule` (a change applies from its boarding time on).
   int PassengersAt(const FloorSchedule& schedule, double t) const;

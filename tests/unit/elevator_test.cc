@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -285,6 +286,78 @@ TEST(ElevatorTest, PassengersChangeAtEachStopAsDrawnFromTheSeed) {
   }
 }
 
+TEST(ElevatorTest, StopPassengersFixTheLoadsOfEveryEpisode) {
+  const Struct fixed = {
+      {"stop_passengers", Value(List{Value(2.0), Value(6.0), Value(1.0), Value(8.0), Value(4.0)})}};
+  auto run = [&](uint64_t seed) {
+    auto env = MakeEnv(fixed);
+    const ResetResult reset = ResetOrDie(*env, seed);
+    EXPECT_EQ(env->passengers().counts(), (std::vector<int>{2, 6, 1, 8, 4}));
+    EXPECT_EQ(reset.info.at("load").number_value(), 150.0);
+    std::vector<StepResult> steps;
+    for (int k = 0; k < kEpisodeSteps; ++k) steps.push_back(StepOrDie(*env, Torque(-14.7)));
+    return steps;
+  };
+  // Nothing is drawn: every seed gives the same episode.
+  const std::vector<StepResult> a = run(0);
+  const std::vector<StepResult> b = run(123);
+  for (size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].observation, b[k].observation) << k;
+    ASSERT_EQ(a[k].info, b[k].info) << k;
+  }
+  // The counts apply from each stop's boarding (21.5, 40.5, 50.5, 63.5 s), after the 2 s
+  // crossing: 6 aboard at 24 s, 1 at 43 s, 8 at 53 s, 4 at 66 s.
+  for (const auto& [step, passengers] :
+       std::vector<std::pair<int, double>>{{200, 2}, {240, 6}, {430, 1}, {530, 8}, {660, 4}}) {
+    EXPECT_EQ(a[static_cast<size_t>(step - 1)].info.at("load").number_value(), passengers * 75.0)
+        << "step " << step;
+  }
+}
+
+TEST(ElevatorTest, StopPassengersAreCheckedAgainstTheFloorsAndTheCapacity) {
+  const std::vector<std::pair<Struct, std::string>> cases = {
+      {{{"stop_passengers", Value(List{Value(2.0), Value(6.0)})}},
+       "kwarg 'stop_passengers' needs one count per floor (5 for 'floors'), got 2"},
+      {{{"stop_passengers", Value(List(5, Value(2.5)))}},
+       "kwarg 'stop_passengers' takes whole numbers in [0, capacity = 8], got 2.5"},
+      {{{"stop_passengers", Value(List(5, Value(9.0)))}},
+       "kwarg 'stop_passengers' takes whole numbers in [0, capacity = 8], got 9"},
+      {{{"stop_passengers", Value(List(5, Value(-1.0)))}}, "stop_passengers"},
+  };
+  for (const auto& [kwargs, message] : cases) {
+    const absl::Status status = TryMake(kwargs).status();
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(status.message(), HasSubstr(message));
+  }
+  // The start's count is the list's: the reset option that would set it is refused.
+  std::unique_ptr<Env> env = *MakeRegistered({{"stop_passengers", Value(List(5, Value(3.0)))}});
+  const absl::Status refused = env->Reset(0, {{"passengers", Value(2)}}).status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.message(),
+              HasSubstr("reset option 'passengers' cannot be given when kwarg 'stop_passengers'"));
+}
+
+TEST(ElevatorTest, TheRoundedRewardIsTheContinuousOneRounded) {
+  auto continuous = MakeEnv();
+  auto rounded = MakeEnv({{"reward", Value("rounded")},
+                          {"acceleration_penalty", Value(5.0)},
+                          {"acceleration_limit", Value(1.0)}});
+  ResetOrDie(*continuous, 4);
+  ResetOrDie(*rounded, 4);
+  std::set<double> seen;
+  for (int k = 0; k < 200; ++k) {
+    // Full torque for a while drives the car far from the setpoint, then back.
+    const Tensor torque = Torque(k < 60 ? 50.0 : (k < 120 ? -50.0 : 0.0));
+    const StepResult a = StepOrDie(*continuous, torque);
+    const StepResult b = StepOrDie(*rounded, torque);
+    ASSERT_EQ(a.observation, b.observation);
+    const double penalty = std::abs(Obs(b.observation, 3)) > 1.0 ? 5.0 : 0.0;
+    ASSERT_EQ(b.reward, std::round(a.reward) - penalty) << k;
+    seen.insert(b.reward + penalty);
+  }
+  EXPECT_GT(seen.size(), 10u);  // The errors spanned many whole numbers.
+}
+
 TEST(ElevatorTest, BoardingTakesAtMostHalfTheDwell) {
   // A 1 s dwell leaves 0.5 s for boarding: every load is whole 0.5 s after its boarding time.
   auto env = MakeEnv({{"dwell_time", Value(1.0)}, {"boarding_time", Value(10.0)}});
@@ -491,8 +564,8 @@ TEST(ElevatorTest, RefusedResetChangesNothing) {
        "Elevator-v0: unknown reset option 'bogus'; accepted reset options: passengers"},
       {{{"passengers", Value(9)}},
        "Elevator-v0: reset option 'passengers' must be an integer in [0, 8] (the capacity), got 9"},
-      {{{"passengers", Value(2.5)}}, "Elevator-v0: reset option 'passengers' must be a int"},
-      {{{"passengers", Value("two")}}, "Elevator-v0: reset option 'passengers' must be a int"},
+      {{{"passengers", Value(2.5)}}, "Elevator-v0: reset option 'passengers' must be an int"},
+      {{{"passengers", Value("two")}}, "Elevator-v0: reset option 'passengers' must be an int"},
       {{{"passengers", Value(-1)}}, "Elevator-v0: reset option 'passengers' must be >= 0, got -1"},
   };
   for (const auto& [options, message] : refused) {

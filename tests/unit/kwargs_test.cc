@@ -70,7 +70,7 @@ TEST(KwargsTest, UnknownKeyNamesTheKeyAndTheAcceptedOnes) {
 
 TEST(KwargsTest, WrongTypesAreRefusedWithTheExpectedType) {
   EXPECT_THAT(ErrorOf({{"slippery", 1}}), HasSubstr("'slippery' must be a bool"));
-  EXPECT_THAT(ErrorOf({{"size", 2.5}}), HasSubstr("'size' must be a int"));
+  EXPECT_THAT(ErrorOf({{"size", 2.5}}), HasSubstr("'size' must be an int"));
   EXPECT_THAT(ErrorOf({{"reward", "high"}}), HasSubstr("'reward' must be a double"));
   EXPECT_THAT(ErrorOf({{"probs", List{1.0, "x"}}}), HasSubstr("'probs' must be a list of double"));
   EXPECT_THAT(ErrorOf({{"rows", List{"ab", 3}}}), HasSubstr("'rows' must be a list of string"));
@@ -93,7 +93,7 @@ TEST(KwargsTest, ResetOptionsAreCheckedAsKwargsAreAndSaySo) {
   };
   EXPECT_THAT(error_of({{"lo", 0}}), HasSubstr("Test-v0: unknown reset option 'lo'; accepted "
                                                "reset options: slippery, size, reward"));
-  EXPECT_THAT(error_of({{"size", 2.5}}), HasSubstr("Test-v0: reset option 'size' must be a int"));
+  EXPECT_THAT(error_of({{"size", 2.5}}), HasSubstr("Test-v0: reset option 'size' must be an int"));
   EXPECT_THAT(error_of({{"reward", 11.0}}),
               HasSubstr("Test-v0: reset option 'reward' must be in [-10, 10], got 11"));
   EXPECT_THAT(error_of({{"preset", "c"}}), HasSubstr("reset option 'preset' must be one of a, b"));

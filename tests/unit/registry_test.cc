@@ -180,10 +180,10 @@ TEST(OrderEnforcingTest, ResetOptionsAreCheckedAgainstTheSpecAndPassedOnUnchange
   EXPECT_EQ(std::get<std::string>(*env->Render()), "7");
   const std::vector<std::pair<Struct, std::string>> refused = {
       {{{"begin", 1}}, "Counter-v1: unknown reset option 'begin'; accepted reset options: start"},
-      {{{"start", 1.5}}, "Counter-v1: reset option 'start' must be a int, got 1.5 (number)"},
-      {{{"start", "1"}}, "Counter-v1: reset option 'start' must be a int"},
+      {{{"start", 1.5}}, "Counter-v1: reset option 'start' must be an int, got 1.5 (number)"},
+      {{{"start", "1"}}, "Counter-v1: reset option 'start' must be an int"},
       {{{"start", 11}}, "Counter-v1: reset option 'start' must be in [0, 10], got 11"},
-      {{{"start", Value()}}, "Counter-v1: reset option 'start' must be a int, got null (null)"},
+      {{{"start", Value()}}, "Counter-v1: reset option 'start' must be an int, got null (null)"},
   };
   ASSERT_TRUE(env->Step(Tensor::Scalar(int64_t{1})).ok());
   for (const auto& [options, message] : refused) {
