@@ -13,7 +13,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS gymrpc-server gymrpc-train gymrpc-sweep gymrpc-health-check
+install(TARGETS gymrpc-server gymrpc-train gymrpc-episode gymrpc-sweep gymrpc-health-check
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # gymrpc-sweep draws its heatmaps with it (sweep_main.cc looks here when the source tree is gone).
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py

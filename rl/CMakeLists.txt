@@ -38,6 +38,7 @@ add_library(gymrpc_train
   train/command_line.cc
   train/connection_flags.cc
   train/csv_writer.cc
+  train/episode_trace.cc
   train/evaluation.cc
   train/frame_stack_observation.cc
   train/kwargs_flag.cc
@@ -56,6 +57,11 @@ add_library(gymrpc::train ALIAS gymrpc_train)
 add_executable(gymrpc-train train/train_main.cc)
 target_link_libraries(gymrpc-train PRIVATE gymrpc_train)
 gymrpc_set_warnings(gymrpc-train)
+
+# One episode of a saved policy, traced step by step for scripts/plot_episode.py.
+add_executable(gymrpc-episode train/episode_main.cc)
+target_link_libraries(gymrpc-episode PRIVATE gymrpc_train)
+gymrpc_set_warnings(gymrpc-episode)
 
 # Hyperparameter sweeps and gymrpc-sweep, which draws its heatmaps with scripts/plot_sweep.py
 # (matplotlib: Debian's interpreter when the build found it).

@@ -13,11 +13,10 @@ namespace {
 absl::StatusOr<Baseline> Evaluate(const std::string& name,
                                   const std::shared_ptr<grpc::Channel>& channel,
                                   const train::TrainingSettings& settings) {
-  Struct kwargs = settings.env_kwargs;
-  if (name == "pid") kwargs["mode"] = "pid";
-  ASSIGN_OR_RETURN(
-      std::unique_ptr<client::RemoteEnv> env,
-      client::RemoteEnv::Make(channel, settings.env_id, kwargs, settings.make_options));
+  train::TrainingSettings baseline_settings = settings;
+  if (name == "pid") baseline_settings.env_kwargs["mode"] = "pid";
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> env,
+                   train::MakeTrainingEnv(channel, baseline_settings));
   ASSIGN_OR_RETURN(
       std::unique_ptr<agents::Agent> agent,
       train::MakeTrainingAgent(settings, env->observation_space(), env->action_space()));

@@ -52,6 +52,8 @@ constexpr char kUsage[] =
     "  --tls_key_file=FILE     the key of --tls_cert_file\n"
     "  --env_kwargs=K=V,...    the environment's kwargs, e.g. mode=residual,slip=[0.8,0.1,0.1,0]\n"
     "  --max_episode_steps=N   overrides the environment's time limit\n"
+    "  --frame_stack=K         the agent sees the last K observations, oldest first (Gymnasium's\n"
+    "                          FrameStackObservation, padded with the reset observation; 1)\n"
     "  --seed=N                seeds the agent and the training episodes (0)\n"
     "  --eval_every=N          evaluate every N steps (with --steps) or episodes (0: at the end)\n"
     "  --eval_episodes=N       episodes per evaluation (10)\n"
@@ -119,8 +121,8 @@ absl::Status Run(int argc, char** argv) {
   ASSIGN_OR_RETURN(const std::vector<std::string> servers, ServersFromFlags(flags));
   auto channel = client::MakeChannel(servers[0], channel_options);
   ASSIGN_OR_RETURN(EnvPair pair, MakeEnvPair(channel, settings));
-  std::unique_ptr<client::RemoteEnv>& env = pair.train;
-  std::unique_ptr<client::RemoteEnv>& eval_env = pair.eval;
+  std::unique_ptr<client::Env>& env = pair.train;
+  std::unique_ptr<client::Env>& eval_env = pair.eval;
 
   std::map<std::string, std::string> used;
   ASSIGN_OR_RETURN(
@@ -186,15 +188,17 @@ absl::Status Run(int argc, char** argv) {
       channels.push_back(client::MakeChannel(server, channel_options));
     }
     ASSIGN_OR_RETURN(
-        std::unique_ptr<client::MultiServerVectorEnv> envs,
+        std::unique_ptr<client::VectorEnv> envs,
         client::MultiServerVectorEnv::Make(std::move(channels), env_id, static_cast<int>(num_envs),
                                            settings.env_kwargs, vector_options));
+    ASSIGN_OR_RETURN(envs, StackFrames(settings, std::move(envs)));
     ASSIGN_OR_RETURN(result, TrainVector(*envs, *eval_env, *agent, options));
   } else if (num_envs > 0) {
     // The single environment made above gave the spaces; training collects from the copies.
-    ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteVectorEnv> envs,
+    ASSIGN_OR_RETURN(std::unique_ptr<client::VectorEnv> envs,
                      client::RemoteVectorEnv::Make(channel, env_id, static_cast<int>(num_envs),
                                                    settings.env_kwargs, vector_options));
+    ASSIGN_OR_RETURN(envs, StackFrames(settings, std::move(envs)));
     ASSIGN_OR_RETURN(result, TrainVector(*envs, *eval_env, *agent, options));
   } else {
     ASSIGN_OR_RETURN(result, Train(*env, *eval_env, *agent, options));

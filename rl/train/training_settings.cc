@@ -12,12 +12,19 @@
 #include "rl/train/kwargs_flag.h"
 
 namespace gymrpc::train {
+namespace {
+
+// More frames than any control task needs; it bounds what a typo can cost.
+constexpr int64_t kMaxFrameStack = 1000;
+
+}  // namespace
 
 std::set<std::string> TrainingFlagNames() {
   return {"env",
           "env_kwargs",
           "max_episode_steps",
           "reconnect_seconds",
+          "frame_stack",
           "agent",
           "tuned",
           "seed",
@@ -29,11 +36,12 @@ std::set<std::string> TrainingFlagNames() {
           "checkpoint_every"};
 }
 
-absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags) {
+absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags,
+                                                           bool needs_agent) {
   TrainingSettings settings;
   settings.env_id = flags.Get("env");
   settings.agent = flags.Get("agent");
-  if (settings.env_id.empty() || settings.agent.empty()) {
+  if (settings.env_id.empty() || (needs_agent && settings.agent.empty())) {
     return absl::InvalidArgumentError(absl::StrCat("--env and --agent are required (agents: ",
                                                    absl::StrJoin(agents::AgentNames(), ", "), ")"));
   }
@@ -44,6 +52,12 @@ absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& fl
   }
   ASSIGN_OR_RETURN(const int64_t reconnect_seconds, flags.GetInt("reconnect_seconds", 60));
   settings.make_options.reconnect.deadline = std::chrono::seconds(reconnect_seconds);
+  ASSIGN_OR_RETURN(const int64_t frame_stack, flags.GetInt("frame_stack", 1));
+  if (frame_stack < 1 || frame_stack > kMaxFrameStack) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--frame_stack must be in [1, ", kMaxFrameStack, "], got ", frame_stack));
+  }
+  settings.frame_stack = static_cast<int>(frame_stack);
 
   settings.hyperparameters = flags.hyperparameters();
   ASSIGN_OR_RETURN(const bool tuned, flags.GetSwitch("tuned"));

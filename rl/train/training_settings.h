@@ -1,8 +1,8 @@
 // TrainingSettings: what gymrpc-train's flags become, the description of one training, read
 // from the flags that gymrpc-train and gymrpc-sweep share: the environment (--env, --env_kwargs,
-// --max_episode_steps,
-// --reconnect_seconds), the agent and its hyperparameters (--agent, --tuned and every
-// non-tool flag), and the loop's budget, evaluations, seed and checkpoints (--steps,
+// --max_episode_steps, --reconnect_seconds, --frame_stack), the agent and its hyperparameters
+// (--agent, --tuned and every non-tool flag), and the loop's budget, evaluations, seed and
+// checkpoints (--steps,
 // --episodes, --eval_every, --eval_episodes, --stop_at_eval_return, --seed,
 // --checkpoint_every).
 #ifndef GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
@@ -25,6 +25,8 @@ struct TrainingSettings {
   Struct env_kwargs;
   // The time limit override and how long a lost environment is waited for.
   client::MakeOptions make_options;
+  // The agent sees the last frame_stack observations (FrameStackObservation); 1: the last one.
+  int frame_stack = 1;
   std::string agent;
   // The given hyperparameter flags, over --tuned's values when it is set.
   std::map<std::string, std::string> hyperparameters;
@@ -39,7 +41,9 @@ std::set<std::string> TrainingFlagNames();
 // InvalidArgument, naming the flag, without --env or --agent, for a malformed value, or for
 // --stop_at_eval_return without --eval_every; NotFound for --tuned on a pair without tuned
 // settings. No budget is required here (gymrpc-train --load needs none).
-absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags);
+// With needs_agent false, --agent may be left out (a tool that plays no agent).
+absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags,
+                                                           bool needs_agent = true);
 
 }  // namespace gymrpc::train
 

@@ -4,21 +4,36 @@
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/remote_env.h"
 #include "common/status_macros.h"
 #include "rl/agents/hyperparameters.h"
 #include "rl/agents/make_agent.h"
+#include "rl/train/frame_stack_observation.h"
 #include "rl/train/loop.h"
 
 namespace gymrpc::train {
 
+absl::StatusOr<std::unique_ptr<client::Env>> MakeTrainingEnv(
+    const std::shared_ptr<grpc::Channel>& channel, const TrainingSettings& settings) {
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Env> env,
+                   client::RemoteEnv::Make(channel, settings.env_id, settings.env_kwargs,
+                                           settings.make_options));
+  if (settings.frame_stack == 1) return env;
+  return FrameStackObservation::Make(std::move(env), settings.frame_stack);
+}
+
 absl::StatusOr<EnvPair> MakeEnvPair(const std::shared_ptr<grpc::Channel>& channel,
                                     const TrainingSettings& settings) {
   EnvPair pair;
-  ASSIGN_OR_RETURN(pair.train, client::RemoteEnv::Make(channel, settings.env_id,
-                                                       settings.env_kwargs, settings.make_options));
-  ASSIGN_OR_RETURN(pair.eval, client::RemoteEnv::Make(channel, settings.env_id, settings.env_kwargs,
-                                                      settings.make_options));
+  ASSIGN_OR_RETURN(pair.train, MakeTrainingEnv(channel, settings));
+  ASSIGN_OR_RETURN(pair.eval, MakeTrainingEnv(channel, settings));
   return pair;
+}
+
+absl::StatusOr<std::unique_ptr<client::VectorEnv>> StackFrames(
+    const TrainingSettings& settings, std::unique_ptr<client::VectorEnv> envs) {
+  if (settings.frame_stack == 1) return envs;
+  return VectorFrameStackObservation::Make(std::move(envs), settings.frame_stack);
 }
 
 absl::StatusOr<std::unique_ptr<agents::Agent>> MakeTrainingAgent(

@@ -12,7 +12,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "client_cpp/remote_env.h"
+#include "client_cpp/env.h"
+#include "client_cpp/vector_env.h"
 #include "common/space.h"
 #include "rl/agents/agent.h"
 #include "rl/train/training_result.h"
@@ -21,13 +22,22 @@
 namespace gymrpc::train {
 
 struct EnvPair {
-  std::unique_ptr<client::RemoteEnv> train;
-  std::unique_ptr<client::RemoteEnv> eval;
+  std::unique_ptr<client::Env> train;
+  std::unique_ptr<client::Env> eval;
 };
 
-// Both environments on the server behind `channel`; Make's errors.
+// settings.env_id with settings.env_kwargs on the server behind `channel`, stacking
+// settings.frame_stack frames; Make's errors.
+absl::StatusOr<std::unique_ptr<client::Env>> MakeTrainingEnv(
+    const std::shared_ptr<grpc::Channel>& channel, const TrainingSettings& settings);
+
+// Two such environments: one to train on, one to evaluate on.
 absl::StatusOr<EnvPair> MakeEnvPair(const std::shared_ptr<grpc::Channel>& channel,
                                     const TrainingSettings& settings);
+
+// `envs` stacking settings.frame_stack frames per copy (as they are for 1).
+absl::StatusOr<std::unique_ptr<client::VectorEnv>> StackFrames(
+    const TrainingSettings& settings, std::unique_ptr<client::VectorEnv> envs);
 
 // settings.agent for these spaces with settings.hyperparameters, seeded with settings.loop.seed;
 // MakeAgent's errors. `used`, when given, receives every hyperparameter the agent read with the
