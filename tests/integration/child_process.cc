@@ -1,9 +1,13 @@
 #include "tests/integration/child_process.h"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <thread>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -29,6 +33,30 @@ pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd, int stderr
   if (stderr_fd > STDERR_FILENO && stderr_fd != stdout_fd) close(stderr_fd);
   execv(argv[0], argv.data());
   _exit(127);
+}
+
+int WaitForChild(pid_t pid, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1000;
+}
+
+int RunChild(const std::vector<std::string>& args, const std::string& stdout_path,
+             const std::string& stderr_path, std::chrono::seconds timeout) {
+  const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const pid_t pid = out < 0 || err < 0 ? -1 : SpawnChild(args, out, err);
+  if (out >= 0) close(out);
+  if (err >= 0) close(err);
+  return pid < 0 ? -1 : WaitForChild(pid, timeout);
 }
 
 absl::StatusOr<std::string> ReadListeningLine(int fd, absl::string_view prefix,

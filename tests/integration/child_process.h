@@ -20,6 +20,15 @@ namespace gymrpc::testing {
 // the test's own thread. Returns the child's pid, or -1 if it could not be started.
 pid_t SpawnChild(const std::vector<std::string>& args, int stdout_fd = -1, int stderr_fd = -1);
 
+// Waits up to `timeout` for `pid` (a child) to exit: its exit code, -signal if a signal ended
+// it, or -1000 (after killing it) if it was still running.
+int WaitForChild(pid_t pid, std::chrono::seconds timeout);
+
+// Runs args[0] with `args` to its end (at most `timeout`), its stdout and stderr to the files
+// `stdout_path` and `stderr_path`: WaitForChild's result, or -1 if it could not be started.
+int RunChild(const std::vector<std::string>& args, const std::string& stdout_path,
+             const std::string& stderr_path, std::chrono::seconds timeout);
+
 // Reads a server's stdout (`fd`) until its first line and returns what follows `prefix` there
 // (the address it listens on). InternalError, with what it printed, when the line starts
 // otherwise, the server closes its stdout, or `timeout` passes first.

@@ -52,21 +52,8 @@ pid_t StartTrainer(const std::vector<std::string>& flags, const std::string& std
   return pid;
 }
 
-// Waits up to two minutes for `pid` to exit: its exit code, -signal if a signal ended it, or
-// -1000 (after killing it) if it was still running.
-int WaitForExit(pid_t pid) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (std::chrono::steady_clock::now() < deadline) {
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return -1000;
-}
+// How long a trainer of these tests may take to finish.
+constexpr std::chrono::minutes kTrainerTimeout(2);
 
 // Waits up to a minute for the checkpoint in `dir` to count at least `steps`.
 absl::StatusOr<Checkpoint> WaitForCheckpoint(const std::string& dir, int64_t steps) {
@@ -131,7 +118,7 @@ TEST_P(ServerRestartTest, ARunWhoseServerRestartsFinishesItsBudget) {
       testing::ServerProcess::Start({}, server->port());
   ASSERT_TRUE(restarted.ok()) << restarted.status();
 
-  const int exit_code = WaitForExit(trainer);
+  const int exit_code = testing::WaitForChild(trainer, kTrainerTimeout);
   const std::string log = testing::ReadFile(scratch.Path("stderr"));
   EXPECT_EQ(exit_code, 0) << log;
   EXPECT_THAT(log, HasSubstr("making the environment again")) << log;
@@ -161,7 +148,7 @@ TEST(TrainingFaultsTest, AKilledTrainerResumesFromItsCheckpoint) {
   ASSERT_GT(first, 0);
   ASSERT_TRUE(WaitForCheckpoint(out, 3'000).ok()) << testing::ReadFile(scratch.Path("stderr1"));
   ASSERT_EQ(kill(first, SIGKILL), 0);
-  ASSERT_EQ(WaitForExit(first), -SIGKILL);
+  ASSERT_EQ(testing::WaitForChild(first, kTrainerTimeout), -SIGKILL);
   absl::StatusOr<Checkpoint> killed_at = ReadCheckpoint(out);
   ASSERT_TRUE(killed_at.ok()) << killed_at.status();
   ASSERT_LT(killed_at->steps, kBudget) << "the first trainer finished before it was killed";
@@ -171,7 +158,7 @@ TEST(TrainingFaultsTest, AKilledTrainerResumesFromItsCheckpoint) {
   flags.push_back("--resume");
   const pid_t second = StartTrainer(flags, scratch.Path("stdout2"), scratch.Path("stderr2"));
   ASSERT_GT(second, 0);
-  const int exit_code = WaitForExit(second);
+  const int exit_code = testing::WaitForChild(second, kTrainerTimeout);
   const std::string log = testing::ReadFile(scratch.Path("stderr2"));
   EXPECT_EQ(exit_code, 0) << log;
   EXPECT_THAT(log, HasSubstr(absl::StrCat("from its checkpoint at step ", killed_at->steps)));

@@ -52,6 +52,10 @@ add_test(NAME interop.plot_learning_curve
          COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_learning_curve_test.py)
 set_tests_properties(interop.plot_learning_curve PROPERTIES TIMEOUT 120)
 
+add_test(NAME interop.plot_episode
+         COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_episode_test.py)
+set_tests_properties(interop.plot_episode PROPERTIES TIMEOUT 120)
+
 add_test(NAME interop.plot_sweep
          COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.py)
 set_tests_properties(interop.plot_sweep PROPERTIES TIMEOUT 120)
