@@ -24,11 +24,18 @@ Space ObservationSpace(const ElevatorConfig& config, const ElevatorDriveTrain& d
   const double low_setpoint = *lowest * config.floor_height;
   const double high_setpoint = *highest * config.floor_height;
   const double m = kElevatorMaxTorque;
-  return Space::Box({low_setpoint, drive.lower_buffer - kPositionHeadroom, -kInfinity, -kInfinity,
-                     -m, m, config.gear_ratio, low_setpoint},
-                    {high_setpoint, drive.upper_buffer + kPositionHeadroom, kInfinity, kInfinity,
-                     -m, m, config.gear_ratio, high_setpoint},
-                    {8});
+  const double low_position = drive.lower_buffer - kPositionHeadroom;
+  const double high_position = drive.upper_buffer + kPositionHeadroom;
+  std::vector<double> low = {low_setpoint,      low_position, -kInfinity, -kInfinity, -m, m,
+                             config.gear_ratio, low_setpoint};
+  std::vector<double> high = {high_setpoint,     high_position, kInfinity, kInfinity, -m, m,
+                              config.gear_ratio, high_setpoint};
+  if (config.observation == ElevatorObservation::kTracking) {
+    low.insert(low.end(), {low_setpoint - high_position, -kInfinity, -m});
+    high.insert(high.end(), {high_setpoint - low_position, kInfinity, m});
+  }
+  const auto size = static_cast<int64_t>(low.size());
+  return Space::Box(std::move(low), std::move(high), {size});
 }
 
 Space ActionSpace(const ElevatorConfig& config) {
@@ -134,17 +141,18 @@ double ElevatorEnv::HoldingTorque(double load) const {
 
 Tensor ElevatorEnv::Observation() const {
   const double time = static_cast<double>(steps_) * kControlPeriod;
-  return Tensor(DType::kFloat32, {8},
-                std::vector<float>{
-                    static_cast<float>(schedule_.At(time).position),
-                    static_cast<float>(model_->car_position()),
-                    static_cast<float>(model_->car_velocity()),
-                    static_cast<float>(acceleration_),
-                    static_cast<float>(-kElevatorMaxTorque),
-                    static_cast<float>(kElevatorMaxTorque),
-                    static_cast<float>(config_.gear_ratio),
-                    static_cast<float>(schedule_.At(time + kControlPeriod).position),
-                });
+  const SetpointSample setpoint = schedule_.At(time);
+  std::vector<double> values = {
+      setpoint.position,      model_->car_position(),
+      model_->car_velocity(), acceleration_,
+      -kElevatorMaxTorque,    kElevatorMaxTorque,
+      config_.gear_ratio,     schedule_.At(time + kControlPeriod).position};
+  if (config_.observation == ElevatorObservation::kTracking) {
+    values.insert(values.end(), {setpoint.position - model_->car_position(),
+                                 setpoint.velocity - model_->car_velocity(), last_torque_});
+  }
+  const auto size = static_cast<int64_t>(values.size());
+  return Tensor(DType::kFloat32, {size}, std::vector<float>(values.begin(), values.end()));
 }
 
 Struct ElevatorEnv::Info(double pid_torque, double torque) const {

@@ -42,8 +42,8 @@
 // corrections the same way).
 //
 // ## Observation space
-// Box(float32, (8,)): the seven inputs of the case study's interface block, and the next
-// setpoint:
+// Box(float32, (8,)) with observation "interface" (the default): the seven inputs of the case
+// study's interface block, and the next setpoint:
 //   0 setpoint (m), in [lowest, highest] floor height
 //   1 car position: height of the car floor (m), in [lower_buffer - 0.5, upper_buffer + 0.5]
 //     (the buffers are 1 m beyond the lowest and highest floors; the 0.5 m is headroom for the
@@ -56,6 +56,13 @@
 //   6 gear ratio, always gear_ratio
 //   7 the setpoint at the next control step (t + 0.1 s), in the setpoint's bounds; with the
 //     current one it gives the setpoint's rate
+// Box(float32, (11,)) with observation "tracking": those eight, then what a tracking controller
+// works from, so that a policy need not learn to subtract two numbers of metres to resolve
+// centimetres:
+//   8 position error setpoint - position (m)
+//   9 velocity error: the setpoint's rate - the car velocity (m/s), unbounded
+//   10 the torque applied over the last period (N m, in [-50, 50]; 0 after reset): with the
+//     acceleration it answered with, it tells the load the car carries
 //
 // ## Rewards
 // -position_weight * |position - setpoint| after the step (the case study's -10 |x - x_sp|),
@@ -108,6 +115,7 @@
 //   passengers aboard at the start and after each stop, fixed; empty: drawn from the seed
 // - gear_ratio (double, 20, in [1, 100]); 50 N m must hold the full car: 50 gear_ratio / 0.2 >
 //   capacity passenger_mass g / 2, else InvalidArgument
+// - observation (string, "interface"): "interface" or "tracking" (above)
 // - reward (string, "continuous"): "continuous" or "rounded" (above)
 // - position_weight (double, 10, in [0, 1000]); acceleration_penalty (double, 0, in [0, 1000]);
 //   acceleration_limit (double, 1, in [0, 100]) m/s^2

@@ -77,6 +77,13 @@ std::vector<KwargSpec> ElevatorKwargs(bool discrete) {
        .min = 0.0,
        .max = 20.0},
       number("gear_ratio", defaults.gear_ratio, 1.0, 100.0, "motor turns per sheave turn"),
+      {.name = "observation",
+       .type = KwargType::kString,
+       .default_value = Value("interface"),
+       .description = "interface: the 8 values [setpoint, position, velocity, acceleration, min "
+                      "torque, max torque, gear ratio, next setpoint]; tracking: those and "
+                      "[setpoint - position, setpoint rate - velocity, torque of the last period]",
+       .choices = {"interface", "tracking"}},
       {.name = "reward",
        .type = KwargType::kString,
        .default_value = Value("continuous"),
@@ -163,6 +170,9 @@ absl::StatusOr<ElevatorConfig> ElevatorConfigFromKwargs(const Kwargs& kwargs, bo
                      " N unbalanced, but 'gear_ratio' ", config.gear_ratio, " gives only ",
                      max_force, " N at the car; lower the load or raise the gear ratio"));
   }
+  config.observation = kwargs.GetString("observation") == "tracking"
+                           ? ElevatorObservation::kTracking
+                           : ElevatorObservation::kInterface;
   config.reward = kwargs.GetString("reward") == "rounded" ? ElevatorReward::kRounded
                                                           : ElevatorReward::kContinuous;
   config.position_weight = kwargs.GetDouble("position_weight");

@@ -26,6 +26,11 @@ enum class ElevatorMode { kAgent, kPid, kResidual };
 // *Reinforcement Learning for Control of Mechatronic Systems*, section 3.2.2, computes).
 enum class ElevatorReward { kContinuous, kRounded };
 
+// What the agent observes: the interface block's inputs and the next setpoint (interface), or
+// those and what a tracking controller works from (tracking: the position error, the velocity
+// error and the torque of the last period).
+enum class ElevatorObservation { kInterface, kTracking };
+
 // Everything the environments read from their kwargs; the defaults are the kwargs' defaults.
 struct ElevatorConfig {
   ElevatorMode mode = ElevatorMode::kAgent;
@@ -43,6 +48,7 @@ struct ElevatorConfig {
   // empty: drawn at reset from the seed.
   std::vector<int> stop_passengers;
   double gear_ratio = 20.0;
+  ElevatorObservation observation = ElevatorObservation::kInterface;
   ElevatorReward reward = ElevatorReward::kContinuous;
   double position_weight = 10.0;
   double acceleration_penalty = 0.0;

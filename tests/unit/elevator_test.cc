@@ -337,6 +337,36 @@ TEST(ElevatorTest, StopPassengersAreCheckedAgainstTheFloorsAndTheCapacity) {
               HasSubstr("reset option 'passengers' cannot be given when kwarg 'stop_passengers'"));
 }
 
+TEST(ElevatorTest, TheTrackingObservationAddsTheErrorsAndTheLastTorque) {
+  auto interface = MakeEnv();
+  auto tracking = MakeEnv({{"observation", Value("tracking")}});
+  const Space& space = tracking->observation_space();
+  ASSERT_EQ(space.shape(), (std::vector<int64_t>{11}));
+  EXPECT_EQ(space.low()[8], 0.0 - 13.5);  // Lowest setpoint - highest position.
+  EXPECT_EQ(space.high()[8], 12.0 + 1.5);
+  EXPECT_EQ(space.low()[10], -50.0);
+  EXPECT_EQ(space.high()[10], 50.0);
+  const ResetResult a = ResetOrDie(*interface, 5);
+  const ResetResult b = ResetOrDie(*tracking, 5);
+  EXPECT_EQ(Obs(b.observation, 10), 0.0);
+  Rng actions(8);
+  for (int k = 0; k < 300; ++k) {
+    const Tensor torque = interface->action_space().Sample(actions);
+    const StepResult plain = StepOrDie(*interface, torque);
+    const StepResult step = StepOrDie(*tracking, torque);
+    ASSERT_TRUE(space.Contains(step.observation)) << k;
+    for (int i = 0; i < 8; ++i) ASSERT_EQ(Obs(step.observation, i), Obs(plain.observation, i));
+    const double time = (k + 1) * kDt;
+    const SetpointSample setpoint = tracking->schedule().At(time);
+    EXPECT_FLOAT_EQ(Obs(step.observation, 8),
+                    static_cast<float>(setpoint.position - tracking->model().car_position()));
+    EXPECT_FLOAT_EQ(Obs(step.observation, 9),
+                    static_cast<float>(setpoint.velocity - tracking->model().car_velocity()));
+    EXPECT_FLOAT_EQ(Obs(step.observation, 10), torque.AsDouble(0));
+    EXPECT_EQ(step.reward, plain.reward);
+  }
+}
+
 TEST(ElevatorTest, TheRoundedRewardIsTheContinuousOneRounded) {
   auto continuous = MakeEnv();
   auto rounded = MakeEnv({{"reward", Value("rounded")},
