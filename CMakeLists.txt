@@ -49,6 +49,8 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(glog CONFIG REQUIRED)
 find_package(gflags CONFIG REQUIRED)
+# The server's metrics (--metrics_address): Debian's prometheus-cpp-dev, core and pull.
+find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Bullet through pkg-config: Debian's BulletConfig.cmake is broken, and bullet-float64 brings
 # the -DBT_USE_DOUBLE_PRECISION that must match the library.

@@ -5,11 +5,15 @@ add_library(gymrpc_server_lib
   env_handlers.cc
   env_server.cc
   health_service.cc
+  metrics.cc
+  metrics_endpoint.cc
+  metrics_process.cc
   session_call.cc
   session_store.cc
 )
 target_link_libraries(gymrpc_server_lib PUBLIC gymrpc_physics gymrpc_wire gymrpc_proto
-                                               grpc_service_protos glog::glog)
+                                               grpc_service_protos glog::glog
+                                               prometheus-cpp::core prometheus-cpp::pull)
 gymrpc_set_warnings(gymrpc_server_lib)
 
 add_executable(gymrpc-server main.cc)

@@ -41,8 +41,12 @@ absl::StatusOr<envs::VectorEnv*> VectorEnvOf(const Session& session, absl::strin
 }  // namespace
 
 EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool,
-                         int max_vector_copies)
-    : registry_(registry), sessions_(sessions), pool_(pool), max_vector_copies_(max_vector_copies) {
+                         int max_vector_copies, ServerMetrics* metrics)
+    : registry_(registry),
+      sessions_(sessions),
+      pool_(pool),
+      max_vector_copies_(max_vector_copies),
+      metrics_(metrics) {
   for (const EnvSpec* spec : registry_.List()) {
     // The spaces of an id depend on its kwargs; the listing shows those of the defaults.
     absl::StatusOr<std::unique_ptr<envs::Env>> env = registry_.Make(spec->id);
@@ -108,12 +112,14 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
   }
   // Refused before the copies are made, not after.
   if (num_envs > max_vector_copies_) {
+    if (metrics_ != nullptr) metrics_->Refused(Refusal::kMaxVectorCopies, caller);
     return absl::ResourceExhaustedError(
         absl::StrCat("num_envs ", num_envs, " exceeds the server's maximum of ", max_vector_copies_,
                      " copies per vector environment (--max_vector_copies); make several "
                      "vector environments, or ask for fewer copies"));
   }
   if (static_cast<size_t>(num_envs) > sessions_.max_sessions()) {
+    if (metrics_ != nullptr) metrics_->Refused(Refusal::kMaxEnvs, caller);
     return absl::ResourceExhaustedError(
         absl::StrCat("num_envs ", num_envs, " exceeds the server's maximum of ",
                      sessions_.max_sessions(), " live environments (--max_envs)"));
@@ -168,6 +174,7 @@ absl::Status EnvHandlers::StepHandle(const std::string& caller, const std::strin
   ASSIGN_OR_RETURN(Tensor action, wire::TensorFromProto(request.action(), "action"));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(StepResult result, env->Step(action));
+  if (session->metrics != nullptr) session->metrics->steps.Increment();
   wire::StepResultToProto(result, response);
   return absl::OkStatus();
 }
@@ -254,6 +261,7 @@ absl::Status EnvHandlers::VectorStepHandle(const std::string& caller, const std:
   ASSIGN_OR_RETURN(Tensor actions, wire::TensorFromProto(request.actions(), "actions"));
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(VectorStepResult result, vector_env->Step(actions));
+  if (session->metrics != nullptr) session->metrics->steps.Increment(vector_env->num_envs());
   wire::VectorStepResultToProto(result, session->pack_infos, response);
   return absl::OkStatus();
 }

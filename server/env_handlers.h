@@ -10,6 +10,7 @@
 #include "common/thread_pool.h"
 #include "envs/registry.h"
 #include "gymrpc/v1/env_service.pb.h"
+#include "server/metrics.h"
 #include "server/session_store.h"
 
 namespace gymrpc::server {
@@ -18,9 +19,10 @@ class EnvHandlers {
  public:
   // All must outlive the handlers; `pool` steps the copies of vector environments (null: one
   // after the other on the calling thread), of which a vector environment has at most
-  // `max_vector_copies`. The registry's specs are listed once, here.
+  // `max_vector_copies`; `metrics` counts the refusals of those limits (null: nowhere). The
+  // registry's specs are listed once, here.
   EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool = nullptr,
-              int max_vector_copies = 1024);
+              int max_vector_copies = 1024, ServerMetrics* metrics = nullptr);
 
   // Every call names its `caller`, the identity the server's Authenticator gave it (empty
   // without authentication): the environments it makes are its own, and the handle of one it
@@ -73,6 +75,7 @@ class EnvHandlers {
   SessionStore& sessions_;
   ThreadPool* pool_;
   const int max_vector_copies_;
+  ServerMetrics* const metrics_;
   v1::ListEnvsResponse listing_;
 };
 

@@ -1,5 +1,6 @@
 #include "server/env_server.h"
 
+#include <chrono>
 #include <functional>
 
 #include "common/status_macros.h"
@@ -21,6 +22,7 @@ EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, 
     : handlers_(handlers),
       authenticator_(authenticator),
       tracker_(options.max_streams),
+      session_services_{service_, handlers_, authenticator_, tracker_, options.metrics},
       options_(options) {
   CHECK_GE(options_.io_threads, 1);
   using Service = v1::EnvService::AsyncService;
@@ -52,6 +54,10 @@ void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Reques
                                                     grpc::CompletionQueue*,
                                                     grpc::ServerCompletionQueue*, void*),
                              Handle handle) {
+  RpcMetrics* const rpc =
+      options_.metrics == nullptr
+          ? nullptr
+          : options_.metrics->ForMethod(MethodOfRequest(Request::descriptor()->name()));
   AddUnaryMethod(UnaryMethod<Request, Response>{
       .await =
           [this, await](grpc::ServerContext* context, Request* request,
@@ -60,14 +66,22 @@ void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Reques
             (service_.*await)(context, request, responder, queue, queue, tag);
           },
       .answer =
-          [this, handle](const grpc::ServerContext& context, const Request& request,
-                         Response* response) {
+          [this, handle, rpc](const grpc::ServerContext& context, const Request& request,
+                              Response* response) {
             if (!tracker_.Begin()) return CallTracker::Unavailable();
+            const auto start = rpc != nullptr ? std::chrono::steady_clock::now()
+                                              : std::chrono::steady_clock::time_point();
             const absl::Status status = [&]() -> absl::Status {
-              ASSIGN_OR_RETURN(const std::string caller, authenticator_.Identify(context));
-              return std::invoke(handle, handlers_, caller, request, response);
+              absl::StatusOr<std::string> caller = authenticator_.Identify(context);
+              if (!caller.ok() && options_.metrics != nullptr) {
+                options_.metrics->Refused(Refusal::kAuthTokenFile, "");
+              }
+              RETURN_IF_ERROR(caller.status());
+              return std::invoke(handle, handlers_, *caller, request, response);
             }();
             tracker_.End();
+            if (rpc != nullptr)
+              rpc->Observe(status.code(), std::chrono::steady_clock::now() - start);
             return wire::ToGrpcStatus(status);
           }});
 }

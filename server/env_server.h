@@ -32,6 +32,7 @@
 #include "server/env_handlers.h"
 #include "server/health_service.h"
 #include "server/io_queue.h"
+#include "server/metrics.h"
 #include "server/session_call.h"
 #include "server/unary_call.h"
 
@@ -44,6 +45,9 @@ class EnvServer {
     int io_threads = 1;
     // Session streams open at once; a stream beyond them ends with RESOURCE_EXHAUSTED.
     int max_streams = 1024;
+    // Where the calls' latencies, the open streams and the refusals are counted; null: nowhere.
+    // Must outlive the server.
+    ServerMetrics* metrics = nullptr;
   };
 
   // `handlers` and `authenticator` must outlive the server.
@@ -96,7 +100,7 @@ class EnvServer {
   CallTracker tracker_;
   v1::EnvService::AsyncService service_;
   HealthService health_;
-  const SessionServices session_services_{service_, handlers_, authenticator_, tracker_};
+  const SessionServices session_services_;
   // The methods' descriptions, which their calls point to, and what awaits each one's first call
   // on a queue.
   std::vector<std::shared_ptr<void>> methods_;

@@ -27,6 +27,9 @@
 #include "server/authenticator.h"
 #include "server/env_handlers.h"
 #include "server/env_server.h"
+#include "server/metrics.h"
+#include "server/metrics_endpoint.h"
+#include "server/metrics_process.h"
 #include "server/session_store.h"
 
 DEFINE_string(host, "127.0.0.1",
@@ -76,6 +79,13 @@ DEFINE_double(drain_seconds, 1.0,
               "server is going rather than having calls cancelled.");
 DEFINE_int32(shutdown_grace_seconds, 10,
              "On SIGINT/SIGTERM, how long calls in flight may take before they are cancelled.");
+
+// Monitoring (server/metrics.h).
+DEFINE_string(metrics_address, "",
+              "HOST:PORT to serve Prometheus metrics on, at /metrics; a bare PORT (or :PORT) is "
+              "127.0.0.1:PORT, and port 0 lets the kernel pick one (printed on the line after "
+              "the listening line). Listening on another interface (e.g. 0.0.0.0:9464) shows "
+              "the environment ids and client identities to the network. Empty: no metrics.");
 
 namespace {
 
@@ -139,7 +149,36 @@ bool ValidFlags() {
   check(FLAGS_idle_timeout_seconds >= 0, "--idle_timeout_seconds must be >= 0");
   check(FLAGS_drain_seconds >= 0, "--drain_seconds must be >= 0");
   check(FLAGS_shutdown_grace_seconds >= 0, "--shutdown_grace_seconds must be >= 0");
+  if (!FLAGS_metrics_address.empty()) {
+    const absl::Status address =
+        gymrpc::server::ParseMetricsAddress(FLAGS_metrics_address).status();
+    check(address.ok(), std::string(address.message()).c_str());
+  }
   return ok;
+}
+
+// The metrics and their endpoint, with --metrics_address; both null without it.
+struct Metrics {
+  std::unique_ptr<gymrpc::server::ServerMetrics> counters;
+  std::unique_ptr<gymrpc::server::MetricsEndpoint> endpoint;
+};
+
+// Serves them before the gRPC port opens, so that an address it cannot serve on stops the
+// server before any client comes; nullopt (with a logged error) then.
+std::optional<Metrics> StartMetrics() {
+  Metrics metrics;
+  if (FLAGS_metrics_address.empty()) return metrics;
+  metrics.counters = std::make_unique<gymrpc::server::ServerMetrics>();
+  absl::StatusOr<std::unique_ptr<gymrpc::server::MetricsEndpoint>> endpoint =
+      gymrpc::server::MetricsEndpoint::Start(
+          FLAGS_metrics_address,
+          {metrics.counters->registry(), std::make_shared<gymrpc::server::ProcessCollector>()});
+  if (!endpoint.ok()) {
+    LOG(ERROR) << "--metrics_address: " << endpoint.status().message();
+    return std::nullopt;
+  }
+  metrics.endpoint = *std::move(endpoint);
+  return metrics;
 }
 
 }  // namespace
@@ -171,16 +210,20 @@ int main(int argc, char** argv) {
       return EXIT_FAILURE;
     }
   }
+  const std::optional<Metrics> metrics = StartMetrics();
+  if (!metrics) return EXIT_FAILURE;
   gymrpc::server::SessionStore sessions(
       {.max_sessions = static_cast<size_t>(FLAGS_max_envs),
        .max_sessions_per_owner = static_cast<size_t>(FLAGS_max_envs_per_client),
-       .idle_timeout = std::chrono::seconds(FLAGS_idle_timeout_seconds)});
+       .idle_timeout = std::chrono::seconds(FLAGS_idle_timeout_seconds),
+       .metrics = metrics->counters.get()});
   const int vector_threads =
       FLAGS_vector_threads > 0
           ? FLAGS_vector_threads
           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   gymrpc::ThreadPool vector_pool(vector_threads);
-  gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool, FLAGS_max_vector_copies);
+  gymrpc::server::EnvHandlers handlers(registry, sessions, &vector_pool, FLAGS_max_vector_copies,
+                                       metrics->counters.get());
   gymrpc::server::Authenticator authenticator;
   if (!FLAGS_auth_token_file.empty()) {
     absl::StatusOr<gymrpc::server::Authenticator> from_file =
@@ -191,8 +234,10 @@ int main(int argc, char** argv) {
     }
     authenticator = *std::move(from_file);
   }
-  gymrpc::server::EnvServer env_server(
-      handlers, authenticator, {.io_threads = FLAGS_io_threads, .max_streams = FLAGS_max_streams});
+  gymrpc::server::EnvServer env_server(handlers, authenticator,
+                                       {.io_threads = FLAGS_io_threads,
+                                        .max_streams = FLAGS_max_streams,
+                                        .metrics = metrics->counters.get()});
 
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -213,6 +258,9 @@ int main(int argc, char** argv) {
   }
   env_server.Start(server.get());
   std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
+  if (metrics->endpoint != nullptr) {
+    std::cout << "gymrpc-server metrics on " << metrics->endpoint->address() << std::endl;
+  }
   LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
             << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds
             << " --io_threads=" << FLAGS_io_threads << " --vector_threads=" << vector_threads

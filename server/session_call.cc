@@ -1,5 +1,7 @@
 #include "server/session_call.h"
 
+#include <chrono>
+
 #include "absl/strings/str_cat.h"
 #include "wire/convert.h"
 
@@ -19,6 +21,7 @@ SessionCall::~SessionCall() {
   if (live_) {
     io_.sessions().erase(this);
     services_.tracker.StreamClosed();
+    if (services_.metrics != nullptr) services_.metrics->StreamClosed();
   }
   io_.CallEnds();
 }
@@ -34,9 +37,13 @@ void SessionCall::OnStarted(bool ok) {
   if (services_.tracker.draining()) return Finish(CallTracker::Unavailable());
   // Identified first, so that clients without a token cannot take the streams' places.
   absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_);
-  if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
+  if (!caller.ok()) {
+    if (services_.metrics != nullptr) services_.metrics->Refused(Refusal::kAuthTokenFile, "");
+    return Finish(wire::ToGrpcStatus(caller.status()));
+  }
   caller_ = *std::move(caller);
   if (!services_.tracker.StreamOpened()) {
+    if (services_.metrics != nullptr) services_.metrics->Refused(Refusal::kMaxStreams, caller_);
     return Finish(grpc::Status(
         grpc::StatusCode::RESOURCE_EXHAUSTED,
         absl::StrCat("the server has its maximum of ", services_.tracker.max_streams(),
@@ -44,6 +51,7 @@ void SessionCall::OnStarted(bool ok) {
                      "use unary calls")));
   }
   live_ = true;
+  if (services_.metrics != nullptr) services_.metrics->StreamOpened();
   io_.sessions().insert(this);
   StartRead();
 }
@@ -64,8 +72,14 @@ void SessionCall::OnRead(bool ok) {
   if (!ok) return Finish(grpc::Status::OK);
   if (!services_.tracker.Begin()) return Finish(CallTracker::Unavailable());
   response_.Clear();
+  const auto start = services_.metrics != nullptr ? std::chrono::steady_clock::now()
+                                                  : std::chrono::steady_clock::time_point();
   const absl::Status status =
       services_.handlers.SessionRequest(caller_, request_, &handle_, &response_);
+  if (services_.metrics != nullptr && status.ok()) {
+    services_.metrics->ObserveSessionRequest(request_, response_,
+                                             std::chrono::steady_clock::now() - start);
+  }
   if (!status.ok()) {
     services_.tracker.End();
     return Finish(wire::ToGrpcStatus(status));

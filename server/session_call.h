@@ -22,6 +22,7 @@
 #include "server/completion_event.h"
 #include "server/env_handlers.h"
 #include "server/io_queue.h"
+#include "server/metrics.h"
 
 namespace gymrpc::server {
 
@@ -31,6 +32,8 @@ struct SessionServices {
   EnvHandlers& handlers;
   const Authenticator& authenticator;
   CallTracker& tracker;
+  // Counts the streams, their requests' latencies and their refusals; null: nothing is counted.
+  ServerMetrics* metrics = nullptr;
 };
 
 class SessionCall {

@@ -68,9 +68,13 @@ absl::StatusOr<std::string> SessionStore::Add(std::string env_id,
 
 absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> session) {
   std::string handle = NewHandle();
+  ServerMetrics* const metrics = options_.metrics;
+  // Found outside the store's lock: the metrics have a lock of their own.
+  if (metrics != nullptr) session->metrics = metrics->ForEnv(session->env_id, session->owner);
   std::lock_guard lock(mu_);
   const size_t wanted = session->copies();
   if (copies_ + wanted > options_.max_sessions) {
+    if (metrics != nullptr) metrics->Refused(Refusal::kMaxEnvs, session->owner);
     return absl::ResourceExhaustedError(absl::StrCat(
         "the server would exceed its maximum of ", options_.max_sessions,
         " live environments (--max_envs; a vector environment counts its copies): it holds ",
@@ -79,6 +83,7 @@ absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> se
   const auto owned = copies_by_owner_.find(session->owner);
   const size_t held = owned == copies_by_owner_.end() ? 0 : owned->second;
   if (options_.max_sessions_per_owner > 0 && held + wanted > options_.max_sessions_per_owner) {
+    if (metrics != nullptr) metrics->Refused(Refusal::kMaxEnvsPerClient, session->owner);
     return absl::ResourceExhaustedError(
         absl::StrCat("this client would exceed its maximum of ", options_.max_sessions_per_owner,
                      " live environments (--max_envs_per_client): it holds ", held,
@@ -86,6 +91,8 @@ absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> se
   }
   copies_by_owner_[session->owner] = held + wanted;
   copies_ += wanted;
+  if (session->metrics != nullptr)
+    session->metrics->environments.Increment(static_cast<double>(wanted));
   sessions_.emplace(handle, Entry{std::move(session), options_.now()});
   return handle;
 }
@@ -95,6 +102,8 @@ void SessionStore::Uncount(const Session& session) {
   auto owned = copies_by_owner_.find(session.owner);
   owned->second -= session.copies();
   if (owned->second == 0) copies_by_owner_.erase(owned);
+  if (session.metrics != nullptr)
+    session.metrics->environments.Decrement(static_cast<double>(session.copies()));
 }
 
 absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& handle,
@@ -169,6 +178,7 @@ size_t SessionStore::CloseIdle() {
       }
     }
   }
+  if (options_.metrics != nullptr && !idle.empty()) options_.metrics->IdleReaped(idle.size());
   return idle.size();
 }
 

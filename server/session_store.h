@@ -19,6 +19,7 @@
 #include "absl/status/statusor.h"
 #include "envs/env.h"
 #include "envs/vector_env.h"
+#include "server/metrics.h"
 
 namespace gymrpc::server {
 
@@ -42,6 +43,8 @@ struct Session {
   std::mutex mu;
   std::unique_ptr<envs::Env> env;
   std::unique_ptr<envs::VectorEnv> vector_env;
+  // Its env_id's and owner's counters, found once when it is stored; null without metrics.
+  EnvMetrics* metrics = nullptr;
 };
 
 class SessionStore {
@@ -59,6 +62,9 @@ class SessionStore {
     std::chrono::milliseconds idle_timeout{0};
     // The clock that marks use; tests replace it.
     std::function<Clock::time_point()> now = Clock::now;
+    // Where live environments, idle reaps and refusals are counted; null: nowhere. Must outlive
+    // the store.
+    ServerMetrics* metrics = nullptr;
   };
 
   // Starts the thread that closes idle environments when `options.idle_timeout` is set.
