@@ -51,6 +51,26 @@ gymrpc_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS gymrpc_sweep gymrpc_s
 target_compile_definitions(sweep_test PRIVATE GYMRPC_SWEEP_PATH="$<TARGET_FILE:gymrpc-sweep>")
 add_dependencies(sweep_test gymrpc-sweep)
 
+# The metrics (--metrics_address): the server's /metrics read over HTTP, and scraped by a real
+# Prometheus (Debian's /usr/bin/prometheus; `ctest -L prometheus`, skipped without it).
+add_library(gymrpc_metrics_testing metrics_server.cc http_get.cc prometheus_process.cc)
+target_link_libraries(gymrpc_metrics_testing PUBLIC gymrpc_server_process protobuf::libprotobuf
+                                                    absl::statusor absl::strings
+                                                    absl::str_format)
+target_compile_definitions(gymrpc_metrics_testing
+                           PUBLIC GYMRPC_SERVER_PATH="$<TARGET_FILE:gymrpc-server>")
+gymrpc_set_warnings(gymrpc_metrics_testing)
+gymrpc_add_test(NAME metrics_endpoint_test SOURCES metrics_endpoint_test.cc
+                LIBS gymrpc_client gymrpc_metrics_testing)
+add_executable(prometheus_test prometheus_test.cc)
+target_link_libraries(prometheus_test PRIVATE gymrpc_client gymrpc_metrics_testing GTest::gmock
+                                              GTest::gtest GTest::gtest_main)
+gymrpc_set_warnings(prometheus_test)
+# Prometheus starts in seconds and scrapes every second; the load lasts 12 s.
+gtest_discover_tests(prometheus_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS prometheus TIMEOUT 300
+                                SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
 # The agents' learning targets, over the wire (ctest -L learning).
 add_executable(learning_test learning_test.cc)
 target_link_libraries(learning_test PRIVATE gymrpc_train gymrpc_server_process GTest::gmock
