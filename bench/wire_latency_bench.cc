@@ -1,6 +1,7 @@
 // What a call to gymrpc-server costs over the wire, as ratios against a raw TCP round trip on
 // loopback measured in the same run (the machine is shared; absolute times drift, ratios much
-// less), and what a bare gRPC echo costs, gRPC's floor. Starts the real gymrpc-server and the
+// less), what a bare gRPC echo costs, gRPC's floor, and what the server's Prometheus metrics
+// cost a step (metrics_figures.h). Starts the real gymrpc-server and the
 // echo server (bench/grpc_echo_server_main.cc) on 127.0.0.1, port 0, each a process of its own,
 // and prints one JSON object per figure on stdout (schema in bench/figure.h). Run:
 // build/bench/wire_latency_bench, or scripts/bench for the whole suite (bench/README.md).
@@ -14,6 +15,7 @@
 #include "bench/bench_server.h"
 #include "bench/echo_figures.h"
 #include "bench/echo_server_process.h"
+#include "bench/metrics_figures.h"
 #include "bench/print_figures.h"
 #include "bench/tcp_ping_pong.h"
 #include "bench/wire_figures.h"
@@ -29,6 +31,8 @@ DEFINE_string(vector_sizes, "1,16,64,256", "the copies per vector_step figure");
 DEFINE_int32(vector_samples, 2000, "timed vector steps of each vector_step figure");
 DEFINE_int32(vector_warmup, 100, "untimed vector steps (and baselines) before timing");
 DEFINE_int32(vector_block, 100, "vector steps in a row before switching to the baseline");
+DEFINE_int32(metrics_vector_copies, 16,
+             "the copies of the vector_step_metrics_on_vs_off figure (of --env); 0: no figure");
 
 int main(int argc, char** argv) {
   gflags::SetUsageMessage(
@@ -39,6 +43,13 @@ int main(int argc, char** argv) {
   auto server = gymrpc::bench::StartBenchServer();
   if (!server.ok()) {
     std::cerr << "cannot start gymrpc-server: " << server.status() << "\n";
+    return 1;
+  }
+  // The same server counting for Prometheus, for the metrics figures.
+  auto metrics_server = gymrpc::bench::StartBenchServer({"--metrics_address=127.0.0.1:0"});
+  if (!metrics_server.ok()) {
+    std::cerr << "cannot start gymrpc-server with --metrics_address: " << metrics_server.status()
+              << "\n";
     return 1;
   }
   auto echo_server = gymrpc::bench::EchoServerProcess::Start();
@@ -72,8 +83,21 @@ int main(int argc, char** argv) {
       [&] { return gymrpc::bench::GrpcEchoStreamFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::StreamingStepVsGrpcEchoFigure(bench, FLAGS_env); },
   };
+  const gymrpc::bench::MetricsBench metrics_bench{
+      .metrics_on_target = (*metrics_server)->target(),
+      .metrics_off_target = (*server)->target(),
+      .options = bench.options,
+  };
+  figures.push_back(
+      [&] { return gymrpc::bench::StreamingStepMetricsFigure(metrics_bench, FLAGS_env); });
   const gymrpc::bench::InterleaveOptions vector_options{
       .warmup = FLAGS_vector_warmup, .samples = FLAGS_vector_samples, .block = FLAGS_vector_block};
+  if (FLAGS_metrics_vector_copies > 0) {
+    figures.push_back([&] {
+      return gymrpc::bench::VectorStepMetricsFigure(metrics_bench, FLAGS_env,
+                                                    FLAGS_metrics_vector_copies, vector_options);
+    });
+  }
   const std::vector<std::string> vector_envs =
       absl::StrSplit(FLAGS_vector_envs, ',', absl::SkipEmpty());
   for (const std::string& env_id : vector_envs) {
@@ -92,7 +116,8 @@ int main(int argc, char** argv) {
   const int failed = gymrpc::bench::PrintFigures("wire_latency_bench", figures);
   if (failed) return failed;
   for (const absl::Status& stopped :
-       {gymrpc::bench::StopBenchServer(**server), (*echo_server)->Stop()}) {
+       {gymrpc::bench::StopBenchServer(**server), gymrpc::bench::StopBenchServer(**metrics_server),
+        (*echo_server)->Stop()}) {
     if (!stopped.ok()) {
       std::cerr << stopped << "\n";
       return 1;
