@@ -22,7 +22,8 @@ RUN /usr/local/share/gymrpc/setup --runtime \
 COPY --from=build /src/build/server/gymrpc-server /src/build/client_cpp/gymrpc-health-check \
      /src/build/rl/gymrpc-train /usr/local/bin/
 USER gymrpc
-EXPOSE 50051
+# 9464: the metrics, when the flags add --metrics_address=0.0.0.0:9464 (compose, Kubernetes).
+EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \
     CMD ["gymrpc-health-check", "--target=127.0.0.1:50051"]
 # SIGTERM (docker stop) drains: calls in flight finish, then the server exits 0. Give it the

@@ -5,7 +5,10 @@
 # token from the gymrpc-tokens Secret:
 #   kubectl create secret generic gymrpc-tokens --from-file=tokens=./tokens
 #   kubectl apply -f docker/k8s/gymrpc-server.yaml
-# The image is docker/Dockerfile's, pushed where the cluster pulls from.
+# The image is docker/Dockerfile's, pushed where the cluster pulls from. Each pod serves
+# Prometheus metrics on its port "metrics" (9464, /metrics), announced by the prometheus.io/*
+# annotations that Prometheus' Kubernetes pod discovery is commonly configured to follow (with
+# the Prometheus Operator, a PodMonitor on the port named metrics does the same).
 apiVersion: v1
 kind: Service
 metadata:
@@ -20,6 +23,9 @@ spec:
     - name: grpc
       port: 50051
       targetPort: grpc
+    - name: metrics
+      port: 9464
+      targetPort: metrics
 ---
 apiVersion: apps/v1
 kind: StatefulSet
@@ -37,6 +43,10 @@ spec:
     metadata:
       labels:
         app: gymrpc-server
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
+        prometheus.io/path: /metrics
     spec:
       # SIGTERM drains (calls in flight finish) within --drain_seconds + --shutdown_grace_seconds.
       terminationGracePeriodSeconds: 30
@@ -49,10 +59,14 @@ spec:
         - name: gymrpc-server
           image: gymrpc:latest
           args: ["--auth_token_file=/etc/gymrpc/tokens", "--max_envs=1024",
-                 "--max_envs_per_client=256", "--idle_timeout_seconds=600"]
+                 "--max_envs_per_client=256", "--idle_timeout_seconds=600",
+                 "--metrics_address=0.0.0.0:9464"]
           ports:
             - name: grpc
               containerPort: 50051
+            # Prometheus' scrapes; metrics carry environment ids and token numbers, no tokens.
+            - name: metrics
+              containerPort: 9464
           # The server's gRPC health service; it says NOT_SERVING from the start of a drain,
           # so a terminating pod stops getting new trainers. Health checks need no token.
           readinessProbe:

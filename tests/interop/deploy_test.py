@@ -5,34 +5,41 @@ There is no Docker engine on the build machines, so these tests check what can b
 without one: that the Dockerfile's build steps are the scripts CI runs and copies what the
 build makes; that the runtime image's packages (scripts/setup --runtime) hold every library
 the shipped programs link; that the flags in the compose file, the Kubernetes manifest and
-the systemd environment file start a real gymrpc-server (and gymrpc-train) that serves; that
-systemd-analyze accepts the unit; and that gymrpc-health-check, the image's health check,
-tells serving, draining and absent servers apart. Run by CTest (tests/interop/CMakeLists.txt).
+the systemd environment file start a real gymrpc-server (and gymrpc-train) that serves, and
+serves metrics where the flags ask for them; that the compose file's Prometheus scrapes the
+server's metrics port with a configuration promtool accepts, and that the Kubernetes scrape
+annotations name the pod's metrics port; that systemd-analyze accepts the unit; and that
+gymrpc-health-check, the image's health check, tells serving, draining and absent servers
+apart. Run by CTest (tests/interop/CMakeLists.txt).
 """
 
 import os
 import pathlib
 import re
+import select
 import shlex
 import signal
 import subprocess
 import tempfile
 import time
 import unittest
+import urllib.request
 
 import yaml
 
-from taxi_interop_test import ServerProcess, path_from_env
+from taxi_interop_test import START_TIMEOUT_SECONDS, ServerProcess, path_from_env
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DOCKERFILE = ROOT / "docker" / "Dockerfile"
 COMPOSE = ROOT / "docker" / "compose.yaml"
 K8S = ROOT / "docker" / "k8s" / "gymrpc-server.yaml"
+COMPOSE_PROMETHEUS = ROOT / "docker" / "prometheus.yml"
 UNIT = ROOT / "deploy" / "gymrpc-server.service"
 UNIT_ENV = ROOT / "deploy" / "gymrpc-server.env"
 # Libraries of Debian's base system, in every image the Dockerfile starts from.
 BASE_PACKAGES = {"libc6", "libgcc-s1"}
 RUN_TIMEOUT_SECONDS = 60
+PROMTOOL = pathlib.Path("/usr/bin/promtool")  # Debian's prometheus package
 
 
 def dockerfile_stages():
@@ -87,8 +94,54 @@ def linked_packages(binary):
 
 
 def without_listen_flags(flags):
-    """`flags` without --host and --port: the tests listen on loopback, on a free port."""
-    return [flag for flag in flags if not re.match(r"--(host|port)=", flag)]
+    """`flags` without --host and --port, and with --metrics_address on 127.0.0.1:0: the tests
+    listen on loopback, on free ports."""
+    return [re.sub(r"^--metrics_address=.*", "--metrics_address=127.0.0.1:0", flag)
+            for flag in flags if not re.match(r"--(host|port)=", flag)]
+
+
+def metrics_port(flags):
+    """The port of the --metrics_address in `flags`, or None without one."""
+    for flag in flags:
+        match = re.fullmatch(r"--metrics_address=(?:.*:)?(\d+)", flag)
+        if match:
+            return int(match.group(1))
+    return None
+
+
+class MetricsServerProcess(ServerProcess):
+    """A ServerProcess whose server serves metrics: after its listening line it prints
+    "gymrpc-server metrics on HOST:PORT", read into `metrics_target`."""
+
+    METRICS_PREFIX = "gymrpc-server metrics on "
+
+    def _read_target(self):
+        output = b""
+        deadline = time.monotonic() + START_TIMEOUT_SECONDS
+        while output.count(b"\n") < 2:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise RuntimeError(f"gymrpc-server did not print its two lines; it printed "
+                                   f"{output!r}")
+            readable, _, _ = select.select([self._process.stdout], [], [], remaining)
+            if readable:
+                chunk = os.read(self._process.stdout.fileno(), 4096)
+                if not chunk:
+                    raise RuntimeError(f"gymrpc-server exited; it printed {output!r}")
+                output += chunk
+        listening, metrics = output.decode().split("\n")[:2]
+        if (not listening.startswith(self.LISTENING_PREFIX)
+                or not metrics.startswith(self.METRICS_PREFIX)):
+            raise RuntimeError(f"unexpected lines from gymrpc-server: {output!r}")
+        self.metrics_target = metrics[len(self.METRICS_PREFIX):]
+        return listening[len(self.LISTENING_PREFIX):]
+
+
+def scrape(target):
+    """The text of http://`target`/metrics (straight, whatever proxy the environment names)."""
+    opener = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+    with opener.open(f"http://{target}/metrics", timeout=RUN_TIMEOUT_SECONDS) as answer:
+        return answer.read().decode()
 
 
 def health_check(target, **kwargs):
@@ -147,11 +200,20 @@ class ManifestsTest(unittest.TestCase):
         self.server_path = path_from_env("GYMRPC_SERVER")
 
     def serves_with(self, flags):
-        """Starts the real server with `flags`, checks it is healthy, stops it."""
-        server = ServerProcess(self.server_path, without_listen_flags(flags))
+        """Starts the real server with `flags`, checks it is healthy (and serves metrics when
+        they ask for them), stops it."""
+        with_metrics = metrics_port(flags) is not None
+        process = MetricsServerProcess if with_metrics else ServerProcess
+        server = process(self.server_path, without_listen_flags(flags))
         try:
             checked = health_check(server.target)
             self.assertEqual(checked.returncode, 0, checked.stderr)
+            if with_metrics:
+                # Present from the start (environments' series come with their first Make).
+                scraped = scrape(server.metrics_target)
+                for metric in ("gymrpc_session_streams gauge", "gymrpc_idle_reaps_total counter",
+                               "process_resident_memory_bytes gauge"):
+                    self.assertTrue(f"# TYPE {metric}\n" in scraped, f"{metric} not scraped")
         finally:
             self.assertEqual(server.stop(), 0)
 
@@ -165,6 +227,24 @@ class ManifestsTest(unittest.TestCase):
         self.assertEqual(trainer["depends_on"]["server"]["condition"], "service_healthy")
         self.assertEqual(trainer["entrypoint"], ["gymrpc-train"])
         self.serves_with(server["command"])
+
+        # Prometheus scrapes the server's metrics port over the compose network, with a
+        # configuration that promtool accepts, and is reachable from this machine only.
+        prometheus = compose["services"]["prometheus"]
+        self.assertTrue(prometheus["image"].startswith("prom/prometheus:"))
+        self.assertTrue(all(port.startswith("127.0.0.1:") for port in prometheus["ports"]))
+        config_mount = f"./{COMPOSE_PROMETHEUS.name}:/etc/prometheus/prometheus.yml:ro"
+        self.assertIn(config_mount, prometheus["volumes"])
+        config = yaml.safe_load(COMPOSE_PROMETHEUS.read_text())
+        targets = [target for job in config["scrape_configs"]
+                   for static in job["static_configs"] for target in static["targets"]]
+        self.assertEqual(targets, [f"server:{metrics_port(server['command'])}"])
+        self.assertNotIn(str(metrics_port(server["command"])), " ".join(server["ports"]))
+        if PROMTOOL.is_file():
+            checked = subprocess.run([str(PROMTOOL), "check", "config", str(COMPOSE_PROMETHEUS)],
+                                     capture_output=True, text=True,
+                                     timeout=RUN_TIMEOUT_SECONDS)
+            self.assertEqual(checked.returncode, 0, checked.stdout + checked.stderr)
 
         # The trainer's command line, against a real server, with a small budget.
         server_process = ServerProcess(self.server_path, without_listen_flags(server["command"]))
@@ -200,6 +280,15 @@ class ManifestsTest(unittest.TestCase):
         container = template["spec"]["containers"][0]
         port = container["ports"][0]["containerPort"]
         self.assertEqual(port, 50051)  # The image's entrypoint listens there.
+        # The scrape annotations, the container's metrics port, the Service's and the flag agree.
+        ports = {entry["name"]: entry["containerPort"] for entry in container["ports"]}
+        annotations = template["metadata"]["annotations"]
+        self.assertEqual(annotations["prometheus.io/scrape"], "true")
+        self.assertEqual(annotations["prometheus.io/path"], "/metrics")
+        self.assertEqual(annotations["prometheus.io/port"], str(ports["metrics"]))
+        self.assertEqual(metrics_port(container["args"]), ports["metrics"])
+        service_ports = {entry["name"]: entry for entry in service["spec"]["ports"]}
+        self.assertEqual(service_ports["metrics"]["targetPort"], "metrics")
         self.assertEqual(container["readinessProbe"]["grpc"]["port"], port)
         self.assertEqual(container["livenessProbe"]["grpc"]["port"], port)
         self.assertTrue(template["spec"]["securityContext"]["runAsNonRoot"])
