@@ -80,8 +80,9 @@ void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Reques
               return std::invoke(handle, handlers_, *caller, request, response);
             }();
             tracker_.End();
-            if (rpc != nullptr)
+            if (rpc != nullptr) {
               rpc->Observe(status.code(), std::chrono::steady_clock::now() - start);
+            }
             return wire::ToGrpcStatus(status);
           }});
 }

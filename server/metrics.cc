@@ -92,8 +92,9 @@ ServerMetrics::ServerMetrics()
                         .Register(*registry_)),
       refusals_(prometheus::BuildCounter()
                     .Name("gymrpc_refusals_total")
-                    .Help("Calls refused by a limit, by gRPC status code, reason (the limit's "
-                          "flag) and client identity.")
+                    .Help("Calls refused by a limit or for want of a token, by gRPC status "
+                          "code, reason (the flag: max_envs, max_envs_per_client, "
+                          "max_vector_copies, max_streams, auth_token_file) and client identity.")
                     .Register(*registry_)),
       session_streams_(prometheus::BuildGauge()
                            .Name("gymrpc_session_streams")

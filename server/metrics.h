@@ -10,7 +10,8 @@
 //                                              method="Session.Step" and so on; EnvServer and
 //                                              SessionCall
 //   gymrpc_refusals_total{code,reason,client}  counter: calls refused by a limit, the reason
-//                                              being the limit's flag (max_envs, ...)
+//                                              being the limit's flag (max_envs, ...), or for
+//                                              want of a token (auth_token_file)
 //   gymrpc_session_streams                     gauge: open Session streams; SessionCall
 //   gymrpc_idle_reaps_total                    counter: environments closed for being idle
 //                                              (--idle_timeout_seconds); SessionStore
@@ -22,8 +23,10 @@
 // client and no client label.
 //
 // The step path must not pay for a lookup: an environment's counters are found once, when it is
-// made (ForEnv), and kept by its Session; a step then increments an atomic. The latency of each
-// method's successful calls likewise has its histogram resolved when the server starts.
+// made (ForEnv), and kept by its Session, so a step increments an atomic; its call's latency goes
+// to the histogram of its method and code, resolved when the server starts (OK) or at the code's
+// first call, and a histogram takes one short lock per observation (bench/metrics_figures.h
+// measures the whole cost).
 #ifndef GYMRPC_SERVER_METRICS_H_
 #define GYMRPC_SERVER_METRICS_H_
 
