@@ -11,13 +11,17 @@ gymrpc_set_warnings(gymrpc_nn)
 # The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
 add_library(gymrpc_agents
   agents/action_noise.cc
+  agents/action_scaling.cc
+  agents/actor_critic_agent.cc
   agents/agent_file.cc
   agents/ddpg.cc
+  agents/deterministic_policy.cc
   agents/discretizer.cc
   agents/dqn.cc
   agents/exploration.cc
   agents/hyperparameters.cc
   agents/make_agent.cc
+  agents/network_agent_file.cc
   agents/tuned_hyperparameters.cc
   agents/observation_encoder.cc
   agents/planning.cc

@@ -1,6 +1,7 @@
-// DDPG and its action noise: the actor gradient by finite differences of -Q(s, mu(s)), action
-// scaling to the bounds, Ornstein-Uhlenbeck statistics and scale decay, soft target updates,
-// save and load, and a learning check on Pendulum-v1 in-process.
+// DDPG and its action noise: the actor gradient by finite differences of -Q(s, mu(s)) (with and
+// without an action scale that clips, through shallow and deep networks), action scaling to the
+// bounds, Ornstein-Uhlenbeck statistics and scale decay (per step, in the actions taken), soft
+// target updates, save and load, and a learning check on Pendulum-v1 in-process.
 #include "rl/agents/ddpg.h"
 
 #include <gtest/gtest.h>
@@ -26,8 +27,11 @@
 #include "rl/agents/action_noise.h"
 #include "rl/agents/dqn.h"
 #include "rl/agents/hyperparameters.h"
+#include "rl/agents/network_agent_file.h"
+#include "rl/agents/rng_streams.h"
 #include "rl/nn/mlp.h"
 #include "tests/scratch_dir.h"
+#include "tests/unit/network_checks.h"
 #include "tests/unit/test_envs.h"
 
 namespace gymrpc::agents {
@@ -234,6 +238,179 @@ TEST(DdpgTest, SaveAndLoad) {
   ASSERT_TRUE(dqn->Save(dqn_path).ok());
   EXPECT_TRUE(absl::StrContains(b->Load(dqn_path).message(), "'dqn'"));
   EXPECT_TRUE(absl::StrContains(dqn->Load(ddpg_path).message(), "'ddpg'"));
+}
+
+// The actor loss -mean Q(s, clip(action_scale * mu(s), -1, 1)) differentiated by DdpgActorLoss
+// and by central differences, for networks of the given hidden sizes.
+void ExpectActorGradientMatches(const std::vector<int>& hidden, double action_scale) {
+  using MlpD = nn::BasicMlp<double>;
+  nn::MlpConfig actor_config{.input_size = 3,
+                             .hidden_sizes = hidden,
+                             .output_size = 2,
+                             .hidden_activation = nn::Activation::kTanh,
+                             .output_activation = nn::Activation::kTanh};
+  nn::MlpConfig critic_config{.input_size = 5,
+                              .hidden_sizes = hidden,
+                              .output_size = 1,
+                              .hidden_activation = nn::Activation::kTanh};
+  MlpD actor = *MlpD::Create(actor_config, 3);
+  MlpD critic = *MlpD::Create(critic_config, 4);
+  // Larger output weights and one output pushed up, so that some actions clip under the scale
+  // and others do not.
+  actor.Weights(actor.num_layers() - 1) *= 4.0;
+  actor.Biases(actor.num_layers() - 1) << 0.9, -0.2;
+  Rng rng(10);
+  Eigen::MatrixXd obs(3, 8);
+  for (int i = 0; i < obs.size(); ++i) obs(i) = rng.Uniform(-1.0, 1.0);
+  Eigen::MatrixXd work, grad_q;
+  actor.ZeroGrad();
+  const double loss = DdpgActorLoss<double>(actor, critic, obs, &work, &grad_q, action_scale);
+  const std::vector<double> analytic(actor.Gradients().begin(), actor.Gradients().end());
+  int clipped = 0;
+  auto f = [&] {
+    Eigen::MatrixXd input(5, 8);
+    input.topRows(3) = obs;
+    input.bottomRows(2) = (action_scale * actor.Forward(obs)->array()).cwiseMax(-1.0).cwiseMin(1.0);
+    clipped = static_cast<int>((input.bottomRows(2).array().abs() == 1.0).count());
+    return -critic.Forward(input)->mean();
+  };
+  EXPECT_NEAR(loss, f(), 1e-12);
+  if (action_scale > 1.0) {
+    EXPECT_GT(clipped, 0);
+    EXPECT_LT(clipped, 16);
+  }
+  const std::vector<double> numeric = testing::NumericGradient(actor, f);
+  double max_error = 0.0, max_grad = 0.0;
+  for (size_t i = 0; i < analytic.size(); ++i) {
+    max_error = std::max(max_error, std::abs(numeric[i] - analytic[i]));
+    max_grad = std::max(max_grad, std::abs(analytic[i]));
+  }
+  EXPECT_GT(max_grad, 1e-3);
+  EXPECT_LT(max_error, 1e-8);
+}
+
+TEST(DdpgTest, ActorGradientThroughAnActionScaleThatClips) {
+  ExpectActorGradientMatches({6}, 1.0);
+  ExpectActorGradientMatches({6}, 3.16);
+}
+
+TEST(DdpgTest, ActorGradientThroughDeepNetworks) {
+  ExpectActorGradientMatches({6, 12, 24, 48, 24, 12}, 1.78);
+}
+
+TEST(DdpgTest, WhereEveryActionClipsTheActorGetsNoGradient) {
+  using MlpD = nn::BasicMlp<double>;
+  MlpD actor = *MlpD::Create({.input_size = 2,
+                              .hidden_sizes = {4},
+                              .output_size = 1,
+                              .output_activation = nn::Activation::kTanh},
+                             1);
+  MlpD critic = *MlpD::Create({.input_size = 3, .hidden_sizes = {4}, .output_size = 1}, 2);
+  actor.Biases(1).setConstant(2.0);  // tanh near 0.96 and more: clipped at a scale of 5.62
+  actor.Weights(1).setConstant(0.01);
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Constant(2, 4, 0.5);
+  Eigen::MatrixXd work, grad_q;
+  actor.ZeroGrad();
+  DdpgActorLoss<double>(actor, critic, obs, &work, &grad_q, 5.62);
+  for (double g : actor.Gradients()) EXPECT_EQ(g, 0.0);
+}
+
+TEST(DdpgTest, ActionScaleSaturatesThePolicy) {
+  const Space act = Space::Box({-2.0}, {2.0}, {1});
+  for (double scale : {1.0, 1.78, 3.16, 5.62, 9.77}) {
+    SCOPED_TRACE(scale);
+    auto agent = MakeDdpg(Space::Box(-1.0, 1.0, {2}), act,
+                          {{"hidden", ""}, {"action_scale", absl::StrCat(scale)}});
+    agent->actor().Weights(0).setZero();
+    agent->actor().Biases(0) << std::atanh(0.2f);
+    const Tensor a = agent->Act(Tensor::Vector(std::vector<float>{0.0f, 0.0f}), false);
+    const double u = std::min(1.0, scale * 0.2);
+    EXPECT_NEAR(a.AsDouble(0), -2.0 + (u + 1.0) * 2.0, 1e-5);
+  }
+  Hyperparameters zero(Values{{"action_scale", "0"}});
+  EXPECT_FALSE(DdpgAgent::Make(Space::Box(-1.0, 1.0, {2}), act, zero, 0).ok());
+}
+
+TEST(DdpgTest, ExponentialNoiseScaleDecaysEveryStepInTheActionsTaken) {
+  // The noise a DDPG explores with at step t is exp(-decay t) * sigma * N(0, 1), drawn from the
+  // agent's exploration stream: the "initial noise level" sigma and "decay noise level" decay.
+  const double sigma = 0.3, decay = 0.01;
+  const uint64_t seed = 5;
+  auto agent = MakeDdpg(Space::Box(-1.0, 1.0, {1}), Space::Box({-2.0}, {2.0}, {1}),
+                        {{"hidden", ""},
+                         {"learning_starts", "0"},
+                         {"batch_size", "1"},
+                         {"actor_learning_rate", "0"},
+                         {"critic_learning_rate", "0"},
+                         {"noise_sigma", absl::StrCat(sigma)},
+                         {"noise_scale_schedule", "exponential"},
+                         {"noise_scale_decay", absl::StrCat(decay)}},
+                        seed);
+  agent->actor().Weights(0).setZero();
+  agent->actor().Biases(0).setZero();  // mu(s) = 0: the action is the noise
+  Rng noise_rng(StreamSeed(seed, RngStream::kExplore));
+  const Tensor s = Tensor::Vector(std::vector<float>{0.0f});
+  for (int t = 0; t < 300; ++t) {
+    const double scale = std::exp(-decay * t);
+    EXPECT_NEAR(agent->Metrics().at("noise_scale"), scale, 1e-12) << t;
+    const Tensor a = agent->Act(s, true);
+    const float noise = static_cast<float>(scale * sigma * noise_rng.Normal());
+    const double expected = 2.0 * std::clamp(noise, -1.0f, 1.0f);
+    ASSERT_NEAR(a.AsDouble(0), expected, 1e-5) << t;
+    agent->Observe({s, a, 0.0, s, false, false});
+  }
+}
+
+TEST(DdpgTest, NetworksOfAnyDepth) {
+  const Space obs = Space::Box(-1.0, 1.0, {3});
+  const Space act = Space::Box(-2.0, 2.0, {1});
+  const Values values = {
+      {"hidden", "6,12,24,48,24,12"}, {"learning_starts", "10"}, {"batch_size", "8"}};
+  auto agent = MakeDdpg(obs, act, values, 1);
+  EXPECT_EQ(agent->actor().layer_sizes(), (std::vector<int>{3, 6, 12, 24, 48, 24, 12, 1}));
+  EXPECT_EQ(agent->critic().layer_sizes(), (std::vector<int>{4, 6, 12, 24, 48, 24, 12, 1}));
+  EXPECT_EQ(agent->critic_target().layer_sizes(), agent->critic().layer_sizes());
+  const std::vector<double> before = testing::ParametersOf(agent->actor());
+  Rng rng(2);
+  for (int i = 0; i < 60; ++i) {
+    const Tensor s = Tensor::Vector(std::vector<float>{static_cast<float>(rng.Uniform(-1, 1)),
+                                                       static_cast<float>(rng.Uniform(-1, 1)),
+                                                       static_cast<float>(rng.Uniform(-1, 1))});
+    const Tensor a = agent->Act(s, true);
+    agent->Observe({s, a, -s.AsDouble(0) * s.AsDouble(0), s, false, false});
+  }
+  EXPECT_GT(testing::MaxDifference(before, agent->actor().Parameters()), 0.0);
+  for (float p : agent->critic().Parameters()) ASSERT_TRUE(std::isfinite(p));
+  const testing::ScratchDir scratch("gymrpc_ddpg_deep_test");
+  ASSERT_TRUE(agent->Save(scratch.Path("deep")).ok());
+  auto copy = MakeDdpg(obs, act, values, 2);
+  ASSERT_TRUE(copy->Load(scratch.Path("deep")).ok());
+  const Tensor s = Tensor::Vector(std::vector<float>{0.3f, -0.2f, 0.1f});
+  EXPECT_EQ(agent->Act(s, false), copy->Act(s, false));
+}
+
+TEST(DdpgTest, LoadChecksTheActionScale) {
+  const testing::ScratchDir scratch("gymrpc_ddpg_scale_test");
+  const Space obs = Space::Box(-1.0, 1.0, {3});
+  const Space act = Space::Box(-2.0, 2.0, {1});
+  auto scaled = MakeDdpg(obs, act, {{"hidden", "8"}, {"action_scale", "3.16"}});
+  auto plain = MakeDdpg(obs, act, {{"hidden", "8"}});
+  ASSERT_TRUE(scaled->Save(scratch.Path("scaled")).ok());
+  absl::Status status = plain->Load(scratch.Path("scaled"));
+  EXPECT_TRUE(absl::StrContains(status.message(), "action_scale 3.16")) << status;
+  // A file written before action_scale existed holds a policy of scale 1.
+  AgentFile old;
+  old.fields = {{"kind", "ddpg"},
+                {"steps", "12"},
+                {"observation_space", obs.ToString()},
+                {"observation_scaling", "none"},
+                {"action_space", act.ToString()}};
+  old.networks = {scaled->actor().Serialize(), scaled->critic().Serialize()};
+  ASSERT_TRUE(old.Save(scratch.Path("old")).ok());
+  ASSERT_TRUE(plain->Load(scratch.Path("old")).ok());
+  EXPECT_EQ(plain->steps(), 12);
+  EXPECT_FALSE(scaled->Load(scratch.Path("old")).ok());
+  EXPECT_EQ(scaled->steps(), 0);
 }
 
 TEST(DdpgTest, RejectsUnsupportedSpaces) {
