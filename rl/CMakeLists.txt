@@ -30,6 +30,7 @@ add_library(gymrpc_agents
   agents/replay_buffer.cc
   agents/sarsa.cc
   agents/schedule.cc
+  agents/td3.cc
 )
 target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)

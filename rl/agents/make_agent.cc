@@ -10,6 +10,7 @@
 #include "rl/agents/dqn.h"
 #include "rl/agents/q_learning.h"
 #include "rl/agents/sarsa.h"
+#include "rl/agents/td3.h"
 
 namespace gymrpc::agents {
 namespace {
@@ -35,6 +36,7 @@ const std::map<std::string, Factory>& Factories() {
       {"dqn", FactoryOf<DqnAgent>()},
       {"q_learning", FactoryOf<QLearningAgent>()},
       {"sarsa", FactoryOf<SarsaAgent>()},
+      {"td3", FactoryOf<Td3Agent>()},
   };
   return *factories;
 }

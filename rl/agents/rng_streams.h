@@ -12,11 +12,13 @@
 namespace gymrpc::agents {
 
 enum class RngStream : uint64_t {
-  kExplore = 0xd1b54a32d192ed03,       // exploring actions and their noise
-  kGreedyTies = 0x9e3779b97f4a7c15,    // ties between equally good greedy actions
-  kReplaySample = 0x8cb92ba72f3d8dd7,  // minibatches drawn from the replay buffer
-  kNetworkInit = 0xaef17502108ef2d9,   // the initial weights of the (actor or Q) network
-  kCriticInit = 0x632be59bd9b4e019,    // the initial weights of DDPG's critic
+  kExplore = 0xd1b54a32d192ed03,            // exploring actions and their noise
+  kGreedyTies = 0x9e3779b97f4a7c15,         // ties between equally good greedy actions
+  kReplaySample = 0x8cb92ba72f3d8dd7,       // minibatches drawn from the replay buffer
+  kNetworkInit = 0xaef17502108ef2d9,        // the initial weights of the (actor or Q) network
+  kCriticInit = 0x632be59bd9b4e019,         // the initial weights of the (first) critic
+  kSecondCriticInit = 0x85ebca77c2b2ae63,   // the initial weights of TD3's and SAC's twin critic
+  kTargetPolicyNoise = 0xc2b2ae3d27d4eb4f,  // TD3's target policy smoothing
 };
 
 inline uint64_t StreamSeed(uint64_t seed, RngStream stream) {
