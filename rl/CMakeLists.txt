@@ -28,6 +28,7 @@ add_library(gymrpc_agents
   agents/q_learning.cc
   agents/q_table.cc
   agents/replay_buffer.cc
+  agents/sac.cc
   agents/sarsa.cc
   agents/schedule.cc
   agents/td3.cc

@@ -73,6 +73,25 @@ std::string Hyperparameters::Choice(const std::string& name, const std::string& 
   return value;
 }
 
+std::string Hyperparameters::NumberOrKeyword(const std::string& name, const std::string& fallback,
+                                             const std::vector<std::string>& keywords, double min,
+                                             double max) {
+  std::string value = fallback;
+  if (const std::string* text = Lookup(name)) {
+    double number = 0.0;
+    const bool keyword = std::find(keywords.begin(), keywords.end(), *text) != keywords.end();
+    if (keyword || (absl::SimpleAtod(*text, &number) && std::isfinite(number) && number >= min &&
+                    number <= max)) {
+      value = *text;
+    } else {
+      Fail(name, *text,
+           absl::StrCat(absl::StrJoin(keywords, ", "), " or a number in [", min, ", ", max, "]"));
+    }
+  }
+  used_[name] = value;
+  return value;
+}
+
 std::vector<int64_t> Hyperparameters::IntList(const std::string& name,
                                               std::vector<int64_t> fallback, int64_t min) {
   std::vector<int64_t> value = fallback;

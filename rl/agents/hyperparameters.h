@@ -42,6 +42,13 @@ class Hyperparameters {
   std::vector<int64_t> IntList(const std::string& name, std::vector<int64_t> fallback,
                                int64_t min = 1);
 
+  // A number in [min, max] or one of `keywords` ("auto"), as text: a keyword as given, a number
+  // as it was given.
+  std::string NumberOrKeyword(const std::string& name, const std::string& fallback,
+                              const std::vector<std::string>& keywords,
+                              double min = -std::numeric_limits<double>::infinity(),
+                              double max = std::numeric_limits<double>::infinity());
+
   // Comma-separated finite numbers ("-1.5,2"); "" is the empty list.
   std::vector<double> DoubleList(const std::string& name, std::vector<double> fallback);
 

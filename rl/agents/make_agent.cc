@@ -9,6 +9,7 @@
 #include "rl/agents/ddpg.h"
 #include "rl/agents/dqn.h"
 #include "rl/agents/q_learning.h"
+#include "rl/agents/sac.h"
 #include "rl/agents/sarsa.h"
 #include "rl/agents/td3.h"
 
@@ -35,6 +36,7 @@ const std::map<std::string, Factory>& Factories() {
       {"ddpg", FactoryOf<DdpgAgent>()},
       {"dqn", FactoryOf<DqnAgent>()},
       {"q_learning", FactoryOf<QLearningAgent>()},
+      {"sac", FactoryOf<SacAgent>()},
       {"sarsa", FactoryOf<SarsaAgent>()},
       {"td3", FactoryOf<Td3Agent>()},
   };

@@ -19,6 +19,7 @@ enum class RngStream : uint64_t {
   kCriticInit = 0x632be59bd9b4e019,         // the initial weights of the (first) critic
   kSecondCriticInit = 0x85ebca77c2b2ae63,   // the initial weights of TD3's and SAC's twin critic
   kTargetPolicyNoise = 0xc2b2ae3d27d4eb4f,  // TD3's target policy smoothing
+  kPolicyNoise = 0x165667b19e3779f9,        // SAC's reparameterised draws in its updates
 };
 
 inline uint64_t StreamSeed(uint64_t seed, RngStream stream) {

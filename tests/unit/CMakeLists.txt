@@ -41,6 +41,7 @@ gymrpc_add_test(NAME observation_encoder_test SOURCES observation_encoder_test.c
 gymrpc_add_test(NAME dqn_test SOURCES dqn_test.cc LIBS gymrpc_train gymrpc_physics)
 gymrpc_add_test(NAME ddpg_test SOURCES ddpg_test.cc LIBS gymrpc_train gymrpc_physics)
 gymrpc_add_test(NAME td3_test SOURCES td3_test.cc LIBS gymrpc_agents)
+gymrpc_add_test(NAME sac_test SOURCES sac_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME grid_world_learning_test SOURCES grid_world_learning_test.cc LIBS gymrpc_train gymrpc_physics)
 gymrpc_add_test(NAME sweep_grid_test SOURCES sweep_grid_test.cc LIBS gymrpc_sweep)
 gymrpc_add_test(NAME sweep_records_test SOURCES sweep_records_test.cc LIBS gymrpc_sweep)
