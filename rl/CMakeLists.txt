@@ -21,16 +21,19 @@ add_library(gymrpc_agents
   agents/exploration.cc
   agents/hyperparameters.cc
   agents/make_agent.cc
+  agents/n_step_returns.cc
   agents/network_agent_file.cc
   agents/tuned_hyperparameters.cc
   agents/observation_encoder.cc
   agents/planning.cc
+  agents/prioritized_replay.cc
   agents/q_learning.cc
   agents/q_table.cc
   agents/replay_buffer.cc
   agents/sac.cc
   agents/sarsa.cc
   agents/schedule.cc
+  agents/sum_tree.cc
   agents/td3.cc
 )
 target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)

@@ -35,6 +35,8 @@ gymrpc_add_test(NAME discretizer_test SOURCES discretizer_test.cc LIBS gymrpc_ag
 gymrpc_add_test(NAME tabular_agents_test SOURCES tabular_agents_test.cc LIBS gymrpc_agents gymrpc_physics)
 gymrpc_add_test(NAME planning_test SOURCES planning_test.cc LIBS gymrpc_agents gymrpc_envs)
 gymrpc_add_test(NAME replay_buffer_test SOURCES replay_buffer_test.cc LIBS gymrpc_agents)
+gymrpc_add_test(NAME n_step_returns_test SOURCES n_step_returns_test.cc LIBS gymrpc_agents)
+gymrpc_add_test(NAME prioritized_replay_test SOURCES prioritized_replay_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME tuned_hyperparameters_test SOURCES tuned_hyperparameters_test.cc LIBS gymrpc_agents gymrpc_physics)
 gymrpc_add_test(NAME vector_loop_test SOURCES vector_loop_test.cc LIBS gymrpc_train gymrpc_physics)
 gymrpc_add_test(NAME observation_encoder_test SOURCES observation_encoder_test.cc LIBS gymrpc_agents)

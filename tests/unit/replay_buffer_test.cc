@@ -1,10 +1,11 @@
 // ReplayBuffer: batch layout (one sample per column, every field from the same transition), the
-// ring overwriting its oldest entries, and uniform sampling frequencies.
+// ring overwriting its oldest entries, uniform sampling frequencies, and gathering given slots.
 #include "rl/agents/replay_buffer.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "common/rng.h"
@@ -85,6 +86,35 @@ TEST(ReplayBufferTest, SamplesUniformly) {
   EXPECT_LT(chi2, 24.3);
   // And not degenerate: every index drawn.
   for (double c : counts) EXPECT_GT(c, 0.0);
+}
+
+TEST(ReplayBufferTest, GathersSlotsWithTheirReturnSteps) {
+  ReplayBuffer buffer(4, 2, 1);
+  std::vector<int64_t> slots;
+  for (int i = 0; i < 6; ++i) {
+    const float obs[2] = {static_cast<float>(i), 10.0f * i};
+    const float action[1] = {-static_cast<float>(i)};
+    slots.push_back(buffer.Add(obs, action, 100.0f * i, obs, false, 1 + i % 3));
+  }
+  EXPECT_EQ(slots, (std::vector<int64_t>{0, 1, 2, 3, 0, 1}));
+  ReplayBuffer::Batch batch;
+  const std::vector<int64_t> wanted = {3, 0, 0, 2};
+  buffer.Gather(wanted, &batch);
+  ASSERT_EQ(batch.observations.cols(), 4);
+  const std::vector<float> transition = {3, 4, 4, 2};  // slot 0 was overwritten by 4
+  for (int j = 0; j < 4; ++j) {
+    const float i = transition[j];
+    EXPECT_EQ(batch.observations(0, j), i);
+    EXPECT_EQ(batch.actions(0, j), -i);
+    EXPECT_EQ(batch.rewards(j), 100.0f * i);
+    EXPECT_EQ(batch.return_steps(j), 1.0f + static_cast<int>(i) % 3);
+  }
+  // Uniform samples carry them too (1 by default).
+  ReplayBuffer one(2, 2, 1);
+  AddTransition(one, 0);
+  Rng rng(4);
+  one.Sample(3, rng, &batch);
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(batch.return_steps(j), 1.0f);
 }
 
 }  // namespace
