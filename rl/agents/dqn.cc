@@ -28,9 +28,18 @@ absl::StatusOr<DqnConfig> ReadDqnConfig(Hyperparameters& h) {
   c.dueling = h.Bool("dueling", c.dueling);
   c.double_dqn = h.Bool("double_dqn", c.double_dqn);
   c.huber = h.Choice("loss", "huber", {"huber", "mse"}) == "huber";
-  c.learning_rate = h.Double("learning_rate", c.learning_rate, 0.0);
+  const ScheduleConfig& lr = c.learning_rate;
+  c.learning_rate = ReadScheduleConfig(h, "learning_rate",
+                                       {.initial = lr.initial,
+                                        .floor = lr.floor,
+                                        .kind = lr.kind,
+                                        .decay = lr.decay,
+                                        .decay_duration = lr.decay_duration,
+                                        .min_value = 0.0},
+                                       "steps");
   c.max_grad_norm = h.Double("max_grad_norm", c.max_grad_norm, 1e-12);
   c.discount = h.Double("discount", c.discount, 0.0, 1.0);
+  c.n_steps = static_cast<int>(h.Int("n_steps", c.n_steps, 1, 1000));
   c.buffer_size = h.Int("buffer_size", c.buffer_size, 1, int64_t{1} << 30);
   c.batch_size = static_cast<int>(h.Int("batch_size", c.batch_size, 1, 1 << 20));
   c.learning_starts = h.Int("learning_starts", c.learning_starts, 0);
@@ -48,6 +57,8 @@ absl::StatusOr<DqnConfig> ReadDqnConfig(Hyperparameters& h) {
                                   .min_value = 0.0,
                                   .max_value = 1.0},
                                  "steps");
+  c.prioritized_replay = h.Bool("prioritized_replay", c.prioritized_replay);
+  if (c.prioritized_replay) c.prioritized = ReadPrioritizedReplayConfig(h);
   RETURN_IF_ERROR(h.Finish());
   return c;
 }
@@ -73,9 +84,11 @@ absl::StatusOr<std::unique_ptr<DqnAgent>> DqnAgent::Make(const Space& observatio
   if (!(config.discount >= 0.0 && config.discount <= 1.0) ||
       !(config.tau >= 0.0 && config.tau <= 1.0) || config.batch_size < 1 ||
       config.buffer_size < 1 || config.train_frequency < 1 || config.target_update_interval < 1 ||
-      !(config.max_grad_norm > 0.0)) {
+      !(config.max_grad_norm > 0.0) || config.n_steps < 1) {
     return absl::InvalidArgumentError("dqn: a setting is out of range");
   }
+  if (config.prioritized_replay)
+    RETURN_IF_ERROR(ValidatePrioritizedReplayConfig(config.prioritized));
   const int num_actions = static_cast<int>(action_space.n());
   nn::MlpConfig mlp;
   mlp.input_size = input_size;
@@ -83,16 +96,17 @@ absl::StatusOr<std::unique_ptr<DqnAgent>> DqnAgent::Make(const Space& observatio
   mlp.output_size = config.dueling ? num_actions + 1 : num_actions;
   mlp.hidden_activation = config.activation;
   ASSIGN_OR_RETURN(nn::Mlp q, nn::Mlp::Create(mlp, StreamSeed(seed, RngStream::kNetworkInit)));
-  ASSIGN_OR_RETURN(nn::Adam adam, nn::Adam::Create(q, {.learning_rate = config.learning_rate}));
+  ASSIGN_OR_RETURN(Schedule learning_rate, Schedule::Make(config.learning_rate));
+  ASSIGN_OR_RETURN(nn::Adam adam, nn::Adam::Create(q, {.learning_rate = learning_rate.Value(0)}));
   ASSIGN_OR_RETURN(Schedule epsilon, Schedule::Make(config.epsilon));
-  return std::unique_ptr<DqnAgent>(new DqnAgent(observation_space, action_space, config,
-                                                std::move(encoder), std::move(q), std::move(adam),
-                                                std::move(epsilon), seed));
+  return std::unique_ptr<DqnAgent>(
+      new DqnAgent(observation_space, action_space, config, std::move(encoder), std::move(q),
+                   std::move(adam), std::move(epsilon), std::move(learning_rate), seed));
 }
 
 DqnAgent::DqnAgent(Space observation_space, Space action_space, const DqnConfig& config,
                    ObservationEncoder encoder, nn::Mlp q, nn::Adam adam, Schedule epsilon,
-                   uint64_t seed)
+                   Schedule learning_rate, uint64_t seed)
     : observation_space_(std::move(observation_space)),
       action_space_(std::move(action_space)),
       config_(config),
@@ -103,16 +117,24 @@ DqnAgent::DqnAgent(Space observation_space, Space action_space, const DqnConfig&
       target_(q_),
       adam_(std::move(adam)),
       epsilon_schedule_(std::move(epsilon)),
+      learning_rate_schedule_(std::move(learning_rate)),
       buffer_(config.buffer_size, input_size_, 1),
+      n_step_returns_(config.n_steps, config.discount, input_size_, 1),
       explore_rng_(StreamSeed(seed, RngStream::kExplore)),
       sample_rng_(StreamSeed(seed, RngStream::kReplaySample)),
       act_input_(input_size_),
       act_values_(num_actions_),
       obs_buf_(input_size_),
-      next_obs_buf_(input_size_),
-      recent_loss_(),
-      recent_q_() {
+      next_obs_buf_(input_size_) {
   const int b = config_.batch_size;
+  for (int k = 0; k <= config_.n_steps; ++k) {
+    discount_powers_.push_back(static_cast<float>(std::pow(config_.discount, k)));
+  }
+  if (config_.prioritized_replay) priorities_.emplace(config_.buffer_size, config_.prioritized);
+  added_slots_.reserve(config_.n_steps);
+  sampled_slots_.reserve(b);
+  weights_.resize(b);
+  td_errors_.resize(b);
   q_.Reserve(b);
   target_.Reserve(b);
   q_work_.resize(num_actions_, b);
@@ -123,8 +145,6 @@ DqnAgent::DqnAgent(Space observation_space, Space action_space, const DqnConfig&
   loss_grad_.resize(b);
   grad_q_.resize(num_actions_, b);
   grad_out_.resize(q_.output_size(), b);
-  recent_loss_.reserve(kRecent);
-  recent_q_.reserve(kRecent);
 }
 
 void DqnAgent::ToQ(const nn::Mlp::ConstMatrixMap& out, Eigen::MatrixXf* q) {
@@ -168,14 +188,16 @@ void DqnAgent::ComputeTargets(const ReplayBuffer::Batch& batch, Eigen::RowVector
   }
   ToQ(*target_.Forward(batch.next_observations), &q_next_);
   if (targets->size() != b) targets->resize(b);
-  const float gamma = static_cast<float>(config_.discount);
+  const bool one_step = batch.return_steps.size() == 0;
   for (Eigen::Index j = 0; j < b; ++j) {
     const float next = config_.double_dqn ? q_next_(next_argmax_[j], j) : q_next_.col(j).maxCoeff();
-    (*targets)(j) = batch.rewards(j) + gamma * (1.0f - batch.terminated(j)) * next;
+    const int k = one_step ? 1 : static_cast<int>(batch.return_steps(j));
+    (*targets)(j) = batch.rewards(j) + discount_powers_[k] * (1.0f - batch.terminated(j)) * next;
   }
 }
 
-float DqnAgent::TrainOnBatch(const ReplayBuffer::Batch& batch) {
+float DqnAgent::TrainOnBatch(const ReplayBuffer::Batch& batch, const Eigen::RowVectorXf* weights,
+                             Eigen::RowVectorXf* td_errors) {
   const Eigen::Index b = batch.rewards.size();
   ComputeTargets(batch, &targets_);
   ToQ(*q_.Forward(batch.observations), &q_work_);
@@ -188,8 +210,22 @@ float DqnAgent::TrainOnBatch(const ReplayBuffer::Batch& batch) {
     predictions_(j) = q_work_(static_cast<Eigen::Index>(batch.actions(0, j)), j);
     max_q += q_work_.col(j).maxCoeff();
   }
-  const float loss = config_.huber ? *nn::HuberLoss(predictions_, targets_, loss_grad_)
-                                   : *nn::MseLoss(predictions_, targets_, loss_grad_);
+  float loss = config_.huber ? *nn::HuberLoss(predictions_, targets_, loss_grad_)
+                             : *nn::MseLoss(predictions_, targets_, loss_grad_);
+  if (td_errors != nullptr) *td_errors = targets_ - predictions_;
+  if (weights != nullptr) {
+    // The mean of w_j l(d_j): the gradient is w_j l'(d_j) / b.
+    loss_grad_.array() *= weights->array();
+    double weighted = 0.0;
+    for (Eigen::Index j = 0; j < b; ++j) {
+      const double d = predictions_(j) - targets_(j);
+      const double l = !config_.huber       ? d * d
+                       : std::abs(d) <= 1.0 ? 0.5 * d * d
+                                            : std::abs(d) - 0.5;
+      weighted += (*weights)(j)*l;
+    }
+    loss = static_cast<float>(weighted / static_cast<double>(b));
+  }
   if (grad_q_.cols() != b) grad_q_.resize(num_actions_, b);
   grad_q_.setZero();
   for (Eigen::Index j = 0; j < b; ++j) {
@@ -204,31 +240,44 @@ float DqnAgent::TrainOnBatch(const ReplayBuffer::Batch& batch) {
     (void)q_.Backward(grad_q_);
   }
   (void)nn::ClipGradNorm(q_, static_cast<float>(config_.max_grad_norm));
+  (void)adam_.SetLearningRate(learning_rate());
   (void)adam_.Step(q_);
 
-  const double mean_q = max_q / static_cast<double>(b);
-  if (static_cast<int>(recent_loss_.size()) < kRecent) {
-    recent_loss_.push_back(loss);
-    recent_q_.push_back(mean_q);
-  } else {
-    recent_loss_[recent_next_] = loss;
-    recent_q_[recent_next_] = mean_q;
-  }
-  recent_next_ = (recent_next_ + 1) % kRecent;
+  recent_loss_.Add(loss);
+  recent_q_.Add(max_q / static_cast<double>(b));
   return loss;
+}
+
+void DqnAgent::PrioritizeAdded() {
+  if (priorities_) {
+    for (int64_t slot : added_slots_) priorities_->Added(slot);
+  }
+  added_slots_.clear();
 }
 
 void DqnAgent::Observe(const Experience& experience) {
   encoder_.Encode(experience.observation, obs_buf_.data());
   encoder_.Encode(experience.next_observation, next_obs_buf_.data());
   const float action = static_cast<float>(experience.action.AsInt64(0) - action_space_.start());
-  buffer_.Add(obs_buf_.data(), &action, static_cast<float>(experience.reward), next_obs_buf_.data(),
-              experience.terminated);
+  n_step_returns_.Add(obs_buf_.data(), &action, static_cast<float>(experience.reward),
+                      next_obs_buf_.data(), experience.terminated, experience.truncated, buffer_,
+                      &added_slots_);
+  PrioritizeAdded();
   ++steps_;
-  if (steps_ > config_.learning_starts && steps_ % config_.train_frequency == 0) {
+  if (steps_ > config_.learning_starts && steps_ % config_.train_frequency == 0 &&
+      buffer_.size() > 0) {
     for (int64_t i = 0; i < config_.gradient_steps; ++i) {
-      buffer_.Sample(config_.batch_size, sample_rng_, &batch_);
-      TrainOnBatch(batch_);
+      if (priorities_) {
+        const double beta = PrioritizedReplayBeta(config_.prioritized, steps_);
+        priorities_->Sample(config_.batch_size, buffer_.size(), beta, sample_rng_, &sampled_slots_,
+                            &weights_);
+        buffer_.Gather(sampled_slots_, &batch_);
+        TrainOnBatch(batch_, &weights_, &td_errors_);
+        priorities_->Update(sampled_slots_, td_errors_);
+      } else {
+        buffer_.Sample(config_.batch_size, sample_rng_, &batch_);
+        TrainOnBatch(batch_);
+      }
     }
   }
   if (steps_ % config_.target_update_interval == 0) {
@@ -240,16 +289,16 @@ void DqnAgent::Observe(const Experience& experience) {
   }
 }
 
+void DqnAgent::EndEpisode() {
+  n_step_returns_.Flush(buffer_, &added_slots_);
+  PrioritizeAdded();
+}
+
 std::map<std::string, double> DqnAgent::Metrics() const {
-  auto mean = [](const std::vector<double>& values) {
-    if (values.empty()) return 0.0;
-    double sum = 0.0;
-    for (double v : values) sum += v;
-    return sum / static_cast<double>(values.size());
-  };
   return {{"epsilon", epsilon()},
-          {"loss", mean(recent_loss_)},
-          {"q", mean(recent_q_)},
+          {"learning_rate", learning_rate()},
+          {"loss", recent_loss_.Mean()},
+          {"q", recent_q_.Mean()},
           {"steps", static_cast<double>(steps_)}};
 }
 

@@ -1,5 +1,6 @@
-// DQN: TD targets by hand (terminated vs truncated, vanilla vs double), target-network update
-// timing (hard and soft), the epsilon schedule, the dueling combination and its gradient by
+// DQN: TD targets by hand (terminated vs truncated, vanilla vs double, n-step), target-network
+// update timing (hard and soft), the epsilon and learning-rate schedules, prioritized replay's
+// weighted gradient by hand and its priorities, the dueling combination and its gradient by
 // finite differences, save and load, and learning a chain and CartPole-v1 in-process.
 #include "rl/agents/dqn.h"
 
@@ -172,6 +173,157 @@ TEST(DqnTest, EpsilonScheduleOverSteps) {
     exp_agent->Observe({s, Tensor::Scalar(0), 0.0, s, false, false});
   }
   EXPECT_NEAR(exp_agent->epsilon(), std::exp(-1.0), 1e-9);
+}
+
+TEST(DqnTest, NStepTargetsDiscountByTheStepsTaken) {
+  auto agent = MakeDqn(Space::Box(-10.0, 10.0, {2}), Space::Discrete(2),
+                       {{"hidden", ""}, {"discount", "0.5"}, {"n_steps", "3"}});
+  // Target: Q_t(s') = [s'0 + 3 s'1, 2 s'0 + s'1] as in TdTargetVanillaAndDouble.
+  Eigen::Matrix2f wt;
+  wt << 1.0f, 3.0f, 2.0f, 1.0f;
+  SetLinear(agent->target_network(), wt, Eigen::Vector2f::Zero());
+  ReplayBuffer::Batch batch = HandBatch();
+  batch.return_steps = Eigen::RowVectorXf(3);
+  batch.return_steps << 3.0f, 3.0f, 2.0f;  // the last one cut by an episode end
+  Eigen::RowVectorXf y;
+  agent->ComputeTargets(batch, &y);
+  EXPECT_FLOAT_EQ(y(0), 1.0f);                  // terminated
+  EXPECT_FLOAT_EQ(y(1), 2.0f + 0.125f * 3.0f);  // 0.5^3 max Q_t(0, 1)
+  EXPECT_FLOAT_EQ(y(2), -1.0f + 0.25f * 4.0f);  // 0.5^2 max Q_t(1, 1)
+}
+
+TEST(DqnTest, NStepReturnsReachTheBufferAndCutAtEpisodeEnds) {
+  const Space obs = Space::Box(-10.0, 10.0, {1});
+  auto agent =
+      MakeDqn(obs, Space::Discrete(2),
+              {{"hidden", ""}, {"n_steps", "3"}, {"discount", "0.5"}, {"learning_starts", "100"}});
+  EXPECT_FALSE(agent->LearnsFromInterleavedSteps());
+  auto s = [](float x) { return Tensor::Vector(std::vector<float>{x}); };
+  agent->Observe({s(0), Tensor::Scalar(0), 1.0, s(1), false, false});
+  agent->Observe({s(1), Tensor::Scalar(1), 2.0, s(2), false, false});
+  EXPECT_EQ(agent->replay_buffer().size(), 0);
+  agent->Observe({s(2), Tensor::Scalar(0), 4.0, s(3), false, false});
+  EXPECT_EQ(agent->replay_buffer().size(), 1);
+  // An episode dropped mid-way (the loop says it ended without a last step): stored as cut.
+  agent->EndEpisode();
+  EXPECT_EQ(agent->replay_buffer().size(), 3);
+  ReplayBuffer::Batch batch;
+  Rng rng(1);
+  agent->replay_buffer().Sample(64, rng, &batch);
+  for (int j = 0; j < 64; ++j) {
+    const float first = batch.observations(0, j);
+    const float expected = first == 0 ? 1 + 0.5f * 2 + 0.25f * 4 : first == 1 ? 2 + 0.5f * 4 : 4;
+    EXPECT_FLOAT_EQ(batch.rewards(j), expected);
+    EXPECT_EQ(batch.next_observations(0, j), 3.0f);
+    EXPECT_EQ(batch.return_steps(j), 3.0f - first);
+    EXPECT_EQ(batch.terminated(j), 0.0f);
+  }
+  auto one_step = MakeDqn(obs, Space::Discrete(2), {});
+  EXPECT_TRUE(one_step->LearnsFromInterleavedSteps());
+}
+
+TEST(DqnTest, ImportanceWeightsScaleEachSamplesGradient) {
+  // Linear Q on 2 inputs, MSE: dL/dW_a = sum_j [a_j = a] w_j 2 (Q(s_j, a) - y_j) s_j / b.
+  auto agent =
+      MakeDqn(Space::Box(-10.0, 10.0, {2}), Space::Discrete(2),
+              {{"hidden", ""}, {"discount", "0.5"}, {"loss", "mse"}, {"max_grad_norm", "1e9"}});
+  Eigen::Matrix2f w;
+  w << 1.0f, 3.0f, 2.0f, 1.0f;
+  SetLinear(agent->target_network(), w, Eigen::Vector2f::Zero());
+  Eigen::Matrix2f wo;
+  wo << 0.5f, -1.0f, 0.25f, 2.0f;
+  SetLinear(agent->q_network(), wo, Eigen::Vector2f(0.1f, -0.2f));
+  ReplayBuffer::Batch batch = HandBatch();
+  batch.observations << 1.0f, -2.0f, 0.5f,  //
+      2.0f, 1.0f, -1.0f;
+  batch.actions << 0.0f, 1.0f, 1.0f;
+  Eigen::RowVectorXf weights(3);
+  weights << 1.0f, 0.5f, 0.25f;
+  Eigen::RowVectorXf y;
+  agent->ComputeTargets(batch, &y);
+  Eigen::RowVectorXf td;
+  const float loss = agent->TrainOnBatch(batch, &weights, &td);
+  Eigen::Matrix2f grad_w = Eigen::Matrix2f::Zero();
+  Eigen::Vector2f grad_b = Eigen::Vector2f::Zero();
+  double expected_loss = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    const int a = static_cast<int>(batch.actions(0, j));
+    const Eigen::Vector2f x = batch.observations.col(j);
+    const float q = wo.row(a).dot(x) + (a == 0 ? 0.1f : -0.2f);
+    EXPECT_NEAR(td(j), y(j) - q, 1e-5) << j;
+    grad_w.row(a) += weights(j) * 2.0f * (q - y(j)) * x.transpose() / 3.0f;
+    grad_b(a) += weights(j) * 2.0f * (q - y(j)) / 3.0f;
+    expected_loss += weights(j) * (q - y(j)) * (q - y(j)) / 3.0;
+  }
+  EXPECT_NEAR(loss, expected_loss, 1e-4);
+  const nn::Mlp& net = agent->q_network();
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(net.WeightGradients(0)(r, c), grad_w(r, c), 1e-4);
+    EXPECT_NEAR(net.BiasGradients(0)(r), grad_b(r), 1e-4);
+  }
+}
+
+TEST(DqnTest, PrioritizedReplayRaisesThePriorityOfSurprisingTransitions) {
+  const Space obs = Space::Box(-10.0, 10.0, {1});
+  auto agent = MakeDqn(obs, Space::Discrete(2),
+                       {{"hidden", ""},
+                        {"prioritized_replay", "true"},
+                        {"prioritized_replay_beta_steps", "50"},
+                        {"learning_starts", "2"},
+                        {"train_frequency", "1"},
+                        {"batch_size", "2"},
+                        {"learning_rate", "0"},
+                        {"discount", "0"}});
+  ASSERT_NE(agent->priorities(), nullptr);
+  agent->q_network().Weights(0).setZero();
+  agent->q_network().Biases(0).setZero();  // Q = 0: the TD error is the reward
+  auto s = [](float x) { return Tensor::Vector(std::vector<float>{x}); };
+  agent->Observe({s(0), Tensor::Scalar(0), 0.1, s(1), true, false});
+  agent->Observe({s(1), Tensor::Scalar(0), 5.0, s(2), true, false});
+  EXPECT_DOUBLE_EQ(agent->priorities()->Probability(0), 0.5);
+  for (int i = 0; i < 10; ++i) agent->Observe({s(0), Tensor::Scalar(0), 0.1, s(1), true, false});
+  // Slot 1 (reward 5) was drawn and is now five times as surprising as a reward of 0.1 ...
+  EXPECT_NEAR(agent->priorities()->max_priority(), 5.0 + 1e-6, 1e-5);
+  EXPECT_GT(agent->priorities()->Probability(1), agent->priorities()->Probability(0));
+  // ... and the flags of prioritized replay are refused without it.
+  Hyperparameters h(Values{{"prioritized_replay_alpha", "0.5"}});
+  EXPECT_FALSE(DqnAgent::Make(obs, Space::Discrete(2), h, 0).ok());
+}
+
+TEST(DqnTest, LearningRateFollowsItsScheduleInEveryUpdate) {
+  auto agent = MakeDqn(Space::Box(-1.0, 1.0, {2}), Space::Discrete(2),
+                       {{"hidden", "4"},
+                        {"activation", "tanh"},
+                        {"learning_starts", "0"},
+                        {"train_frequency", "1"},
+                        {"batch_size", "1"},
+                        {"target_update_interval", "1000"},
+                        {"learning_rate", "0.01"},
+                        {"learning_rate_min", "0.001"},
+                        {"learning_rate_schedule", "linear"},
+                        {"learning_rate_decay_steps", "100"}});
+  const Tensor s = Tensor::Vector(std::vector<float>{0.5f, -0.5f});
+  EXPECT_DOUBLE_EQ(agent->learning_rate(), 0.01);
+  // The first update (after step 1) is Adam's first step: every parameter with a gradient moves
+  // by the rate of step 1.
+  const std::vector<float> before(agent->q_network().Parameters().begin(),
+                                  agent->q_network().Parameters().end());
+  agent->Observe({s, Tensor::Scalar(1), 1.0, s, false, false});
+  const double rate1 = 0.01 + (0.001 - 0.01) * 1 / 100.0;
+  EXPECT_DOUBLE_EQ(agent->optimizer().options().learning_rate, rate1);
+  double largest_move = 0.0;
+  for (size_t i = 0; i < before.size(); ++i) {
+    largest_move =
+        std::max(largest_move,
+                 std::abs(static_cast<double>(agent->q_network().Parameters()[i]) - before[i]));
+  }
+  EXPECT_NEAR(largest_move, rate1, 1e-6);
+  for (int step = 2; step <= 150; ++step) {
+    agent->Observe({s, Tensor::Scalar(step % 2), 1.0, s, false, false});
+    const double expected = step >= 100 ? 0.001 : 0.01 + (0.001 - 0.01) * step / 100.0;
+    ASSERT_NEAR(agent->optimizer().options().learning_rate, expected, 1e-12) << step;
+    ASSERT_NEAR(agent->Metrics().at("learning_rate"), expected, 1e-12) << step;
+  }
 }
 
 TEST(DqnTest, DuelingCombination) {
