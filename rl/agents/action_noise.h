@@ -1,5 +1,6 @@
-// ActionNoise: the exploration of continuous-action agents (DDPG), added to the actor's action
-// in the [-1, 1] scaled action space, times a scale that decays by a Schedule over steps.
+// ActionNoise: the exploration of the deterministic continuous-action agents (DDPG, TD3), added
+// to the actor's action in the [-1, 1] scaled action space, times a scale that decays by a
+// Schedule over steps.
 //
 //   gaussian  n_t = sigma * N(0, 1), independent each step (Stable-Baselines3's
 //             NormalActionNoise, the zoo's choice for DDPG and TD3)

@@ -34,10 +34,12 @@
 //   train_frequency          1
 //   gradient_steps           1
 //   ent_coef                 auto      auto (learned) or a fixed alpha >= 0
-//   ent_coef_initial         1         auto: the initial alpha
-//   ent_coef_learning_rate   actor's   auto: Adam on log_alpha (SB3 uses one rate for all)
-//   target_entropy           auto      auto (-dim(A), SB3's) or a number
+//   ent_coef_initial         1         with auto: the initial alpha (SB3's auto_X)
+//   ent_coef_learning_rate   actor's   with auto: Adam on log_alpha (SB3: one rate for all)
+//   target_entropy           auto      with auto: auto (-dim(A), SB3's) or a number
 //   target_update_interval   1         updates between target updates
+// (the three "with auto" flags are read only with ent_coef=auto: given with a fixed alpha they
+// are unknown flags, an error).
 //
 // Metrics: "ent_coef" (alpha now), "critic_loss", "actor_loss" and "entropy" (means over the
 // last 100 updates; entropy is the batch mean of -log pi(u~ | s)), "steps".
