@@ -335,5 +335,65 @@ TEST_F(LearningTest, ResidualDdpgOnTheElevatorTracksWithinTwentyPercentOfThePid)
   ExpectElevatorAgentWithinTheMargin("ddpg", "Elevator-v0", {}, Tuned("ddpg", "Elevator-v0"));
 }
 
+// SeedsReaching's counterpart for `copies` copies of `env_id` at once (train::TrainVector, with
+// same-step autoreset): the same budget of environment steps in a `copies`-th of the round
+// trips, which the continuous-control agents' tests need to stay short.
+int SeedsReachingOnCopies(const std::shared_ptr<grpc::Channel>& channel, client::Env& eval_env,
+                          const std::string& agent_name, const std::string& env_id, int copies,
+                          train::LoopOptions options, double threshold) {
+  absl::StatusOr<std::unique_ptr<client::RemoteVectorEnv>> envs = client::RemoteVectorEnv::Make(
+      channel, env_id, copies, {}, {.autoreset_mode = AutoresetMode::kSameStep});
+  EXPECT_TRUE(envs.ok()) << envs.status();
+  if (!envs.ok()) return 0;
+  int successes = 0;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    Hyperparameters hyperparameters = Tuned(agent_name, env_id);
+    absl::StatusOr<std::unique_ptr<Agent>> agent = MakeAgent(
+        agent_name, eval_env.observation_space(), eval_env.action_space(), hyperparameters, seed);
+    EXPECT_TRUE(agent.ok()) << agent.status();
+    if (!agent.ok()) return 0;
+    options.seed = seed;
+    absl::StatusOr<train::TrainingResult> result =
+        train::TrainVector(**envs, eval_env, **agent, options);
+    EXPECT_TRUE(result.ok()) << result.status();
+    if (!result.ok()) return 0;
+    absl::StatusOr<train::Evaluation> judged =
+        train::Evaluate(eval_env, **agent, 100, kTrackingSeed);
+    EXPECT_TRUE(judged.ok()) << judged.status();
+    if (!judged.ok()) return 0;
+    std::cout << agent_name << " on " << copies << " copies, seed " << seed << ": best evaluation "
+              << result->best_eval_mean_return << " at step " << result->best_eval_step
+              << "; 100 fresh episodes " << judged->mean_return << "\n";
+    if (judged->mean_return >= threshold) ++successes;
+  }
+  return successes;
+}
+
+// The budget of TD3's and SAC's Pendulum tests: 20,000 steps, as DDPG's (RLtools' TD3 averages
+// -140 there), collected from 4 copies; an evaluation of -146 or better over its 10 episodes
+// ends training early. The kept policy must reach -150 over 100 fresh episodes.
+train::LoopOptions PendulumBudget() {
+  return {.max_steps = 20000,
+          .eval_every_steps = 2000,
+          .eval_episodes = 10,
+          .stop_at_eval_return = -146.0};
+}
+
+TEST_F(LearningTest, Td3OverTheWireSwingsThePendulumUpToMinus150InFourOfFiveSeeds) {
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Pendulum-v1");
+  ASSERT_NE(eval_env, nullptr);
+  EXPECT_GE(
+      SeedsReachingOnCopies(*channel_, *eval_env, "td3", "Pendulum-v1", 4, PendulumBudget(), -150),
+      4);
+}
+
+TEST_F(LearningTest, SacOverTheWireSwingsThePendulumUpToMinus150InFourOfFiveSeeds) {
+  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Pendulum-v1");
+  ASSERT_NE(eval_env, nullptr);
+  EXPECT_GE(
+      SeedsReachingOnCopies(*channel_, *eval_env, "sac", "Pendulum-v1", 4, PendulumBudget(), -150),
+      4);
+}
+
 }  // namespace
 }  // namespace gymrpc::agents
