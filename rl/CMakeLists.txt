@@ -12,21 +12,30 @@ add_library(gymrpc::nn ALIAS gymrpc_nn)
 # The agents: tabular, planning, and (on gymrpc_nn) the deep ones.
 add_library(gymrpc_agents
   agents/action_noise.cc
+  agents/action_scaling.cc
+  agents/actor_critic_agent.cc
   agents/agent_file.cc
   agents/ddpg.cc
+  agents/deterministic_policy.cc
   agents/discretizer.cc
   agents/dqn.cc
   agents/exploration.cc
   agents/hyperparameters.cc
   agents/make_agent.cc
+  agents/n_step_returns.cc
+  agents/network_agent_file.cc
   agents/tuned_hyperparameters.cc
   agents/observation_encoder.cc
   agents/planning.cc
+  agents/prioritized_replay.cc
   agents/q_learning.cc
   agents/q_table.cc
   agents/replay_buffer.cc
+  agents/sac.cc
   agents/sarsa.cc
   agents/schedule.cc
+  agents/sum_tree.cc
+  agents/td3.cc
 )
 target_link_libraries(gymrpc_agents PUBLIC gymrpc_common gymrpc_nn)
 gymrpc_set_warnings(gymrpc_agents)
