@@ -24,9 +24,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client_cpp/channel.h"
-#include "client_cpp/multi_server_vector_env.h"
 #include "client_cpp/remote_env.h"
-#include "client_cpp/remote_vector_env.h"
 #include "common/status_macros.h"
 #include "rl/train/checkpoint.h"
 #include "rl/train/command_line.h"
@@ -80,7 +78,7 @@ FlagNames ToolFlags() {
   FlagNames names;
   names.tool = TrainingFlagNames();
   names.tool.merge(ConnectionFlagNames());
-  names.tool.insert({"out", "load", "progress", "num_envs", "resume", "tensorboard"});
+  names.tool.insert({"out", "load", "progress", "resume", "tensorboard"});
   names.switches = {"resume", "tuned", "tensorboard"};
   return names;
 }
@@ -173,32 +171,19 @@ absl::Status Run(int argc, char** argv) {
       return checkpoint.status();
     }
   }
-  ASSIGN_OR_RETURN(int64_t num_envs, flags.GetInt("num_envs", 0));
+  const int num_envs = settings.num_envs;
   TrainingResult result;
-  const client::VectorMakeOptions vector_options = {
-      .max_episode_steps = settings.make_options.max_episode_steps,
-      .autoreset_mode = AutoresetMode::kSameStep,
-      .reconnect = settings.make_options.reconnect};
-  if (servers.size() > 1) {
-    if (num_envs <= 0) {
-      return absl::InvalidArgumentError("a list of servers needs --num_envs, the copies to spread");
+  if (servers.size() > 1 && num_envs <= 0) {
+    return absl::InvalidArgumentError("a list of servers needs --num_envs, the copies to spread");
+  }
+  if (num_envs > 0) {
+    std::vector<std::shared_ptr<grpc::Channel>> channels = {channel};
+    for (size_t i = 1; i < servers.size(); ++i) {
+      channels.push_back(client::MakeChannel(servers[i], channel_options));
     }
-    std::vector<std::shared_ptr<grpc::Channel>> channels;
-    for (const std::string& server : servers) {
-      channels.push_back(client::MakeChannel(server, channel_options));
-    }
-    ASSIGN_OR_RETURN(
-        std::unique_ptr<client::VectorEnv> envs,
-        client::MultiServerVectorEnv::Make(std::move(channels), env_id, static_cast<int>(num_envs),
-                                           settings.env_kwargs, vector_options));
-    ASSIGN_OR_RETURN(envs, StackFrames(settings, std::move(envs)));
-    ASSIGN_OR_RETURN(result, TrainVector(*envs, *eval_env, *agent, options));
-  } else if (num_envs > 0) {
     // The single environment made above gave the spaces; training collects from the copies.
     ASSIGN_OR_RETURN(std::unique_ptr<client::VectorEnv> envs,
-                     client::RemoteVectorEnv::Make(channel, env_id, static_cast<int>(num_envs),
-                                                   settings.env_kwargs, vector_options));
-    ASSIGN_OR_RETURN(envs, StackFrames(settings, std::move(envs)));
+                     MakeTrainingVectorEnv(std::move(channels), settings));
     ASSIGN_OR_RETURN(result, TrainVector(*envs, *eval_env, *agent, options));
   } else {
     ASSIGN_OR_RETURN(result, Train(*env, *eval_env, *agent, options));

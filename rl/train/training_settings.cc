@@ -16,6 +16,8 @@ namespace {
 
 // More frames than any control task needs; it bounds what a typo can cost.
 constexpr int64_t kMaxFrameStack = 1000;
+// The server's default --max_vector_copies.
+constexpr int64_t kMaxNumEnvs = 1024;
 
 }  // namespace
 
@@ -25,6 +27,7 @@ std::set<std::string> TrainingFlagNames() {
           "max_episode_steps",
           "reconnect_seconds",
           "frame_stack",
+          "num_envs",
           "agent",
           "tuned",
           "seed",
@@ -58,6 +61,12 @@ absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& fl
         absl::StrCat("--frame_stack must be in [1, ", kMaxFrameStack, "], got ", frame_stack));
   }
   settings.frame_stack = static_cast<int>(frame_stack);
+  ASSIGN_OR_RETURN(const int64_t num_envs, flags.GetInt("num_envs", 0));
+  if (num_envs < 0 || num_envs > kMaxNumEnvs) {
+    return absl::InvalidArgumentError(absl::StrCat("--num_envs must be in [0, ", kMaxNumEnvs,
+                                                   "] (0: one environment), got ", num_envs));
+  }
+  settings.num_envs = static_cast<int>(num_envs);
 
   settings.hyperparameters = flags.hyperparameters();
   ASSIGN_OR_RETURN(const bool tuned, flags.GetSwitch("tuned"));

@@ -1,10 +1,9 @@
 // TrainingSettings: what gymrpc-train's flags become, the description of one training, read
 // from the flags that gymrpc-train and gymrpc-sweep share: the environment (--env, --env_kwargs,
-// --max_episode_steps, --reconnect_seconds, --frame_stack), the agent and its hyperparameters
-// (--agent, --tuned and every non-tool flag), and the loop's budget, evaluations, seed and
-// checkpoints (--steps,
-// --episodes, --eval_every, --eval_episodes, --stop_at_eval_return, --seed,
-// --checkpoint_every).
+// --max_episode_steps, --reconnect_seconds, --frame_stack, --num_envs), the agent and its
+// hyperparameters (--agent, --tuned and every non-tool flag), and the loop's budget, evaluations,
+// seed and checkpoints (--steps, --episodes, --eval_every, --eval_episodes, --stop_at_eval_return,
+// --seed, --checkpoint_every).
 #ifndef GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
 #define GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
 
@@ -27,6 +26,8 @@ struct TrainingSettings {
   client::MakeOptions make_options;
   // The agent sees the last frame_stack observations (FrameStackObservation); 1: the last one.
   int frame_stack = 1;
+  // Collect from this many copies at once (TrainVector); 0: from one environment (Train).
+  int num_envs = 0;
   std::string agent;
   // The given hyperparameter flags, over --tuned's values when it is set.
   std::map<std::string, std::string> hyperparameters;

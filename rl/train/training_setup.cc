@@ -4,12 +4,15 @@
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
+#include "client_cpp/multi_server_vector_env.h"
 #include "client_cpp/remote_env.h"
+#include "client_cpp/remote_vector_env.h"
 #include "common/status_macros.h"
 #include "rl/agents/hyperparameters.h"
 #include "rl/agents/make_agent.h"
 #include "rl/train/frame_stack_observation.h"
 #include "rl/train/loop.h"
+#include "rl/train/vector_loop.h"
 
 namespace gymrpc::train {
 
@@ -30,8 +33,22 @@ absl::StatusOr<EnvPair> MakeEnvPair(const std::shared_ptr<grpc::Channel>& channe
   return pair;
 }
 
-absl::StatusOr<std::unique_ptr<client::VectorEnv>> StackFrames(
-    const TrainingSettings& settings, std::unique_ptr<client::VectorEnv> envs) {
+absl::StatusOr<std::unique_ptr<client::VectorEnv>> MakeTrainingVectorEnv(
+    std::vector<std::shared_ptr<grpc::Channel>> channels, const TrainingSettings& settings) {
+  const client::VectorMakeOptions options = {
+      .max_episode_steps = settings.make_options.max_episode_steps,
+      .autoreset_mode = AutoresetMode::kSameStep,
+      .reconnect = settings.make_options.reconnect};
+  std::unique_ptr<client::VectorEnv> envs;
+  if (channels.size() == 1) {
+    ASSIGN_OR_RETURN(envs,
+                     client::RemoteVectorEnv::Make(channels[0], settings.env_id, settings.num_envs,
+                                                   settings.env_kwargs, options));
+  } else {
+    ASSIGN_OR_RETURN(
+        envs, client::MultiServerVectorEnv::Make(std::move(channels), settings.env_id,
+                                                 settings.num_envs, settings.env_kwargs, options));
+  }
   if (settings.frame_stack == 1) return envs;
   return VectorFrameStackObservation::Make(std::move(envs), settings.frame_stack);
 }
@@ -60,7 +77,10 @@ absl::StatusOr<TrainingResult> TrainOnServer(const std::shared_ptr<grpc::Channel
           absl::StrCat("cannot create ", settings.loop.out_dir, ": ", error.message()));
     }
   }
-  return Train(*envs.train, *envs.eval, *agent, settings.loop);
+  if (settings.num_envs == 0) return Train(*envs.train, *envs.eval, *agent, settings.loop);
+  ASSIGN_OR_RETURN(std::unique_ptr<client::VectorEnv> copies,
+                   MakeTrainingVectorEnv({channel}, settings));
+  return TrainVector(*copies, *envs.eval, *agent, settings.loop);
 }
 
 }  // namespace gymrpc::train

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "client_cpp/env.h"
@@ -35,9 +36,12 @@ absl::StatusOr<std::unique_ptr<client::Env>> MakeTrainingEnv(
 absl::StatusOr<EnvPair> MakeEnvPair(const std::shared_ptr<grpc::Channel>& channel,
                                     const TrainingSettings& settings);
 
-// `envs` stacking settings.frame_stack frames per copy (as they are for 1).
-absl::StatusOr<std::unique_ptr<client::VectorEnv>> StackFrames(
-    const TrainingSettings& settings, std::unique_ptr<client::VectorEnv> envs);
+// The copies the vector loop collects from: settings.num_envs copies of settings.env_id,
+// autoresetting in SAME_STEP mode, on the server behind the one channel (RemoteVectorEnv) or
+// spread over several (MultiServerVectorEnv), each stacking settings.frame_stack frames; Make's
+// errors.
+absl::StatusOr<std::unique_ptr<client::VectorEnv>> MakeTrainingVectorEnv(
+    std::vector<std::shared_ptr<grpc::Channel>> channels, const TrainingSettings& settings);
 
 // settings.agent for these spaces with settings.hyperparameters, seeded with settings.loop.seed;
 // MakeAgent's errors. `used`, when given, receives every hyperparameter the agent read with the
@@ -46,8 +50,9 @@ absl::StatusOr<std::unique_ptr<agents::Agent>> MakeTrainingAgent(
     const TrainingSettings& settings, const Space& observation_space, const Space& action_space,
     std::map<std::string, std::string>* used = nullptr);
 
-// One whole run on one environment of the server behind `channel`: makes the environments and
-// the agent, creates settings.loop.out_dir (when set) and trains (Train); the first error.
+// One whole run on the server behind `channel`: makes the environments and the agent, creates
+// settings.loop.out_dir (when set) and trains (Train, or TrainVector on settings.num_envs
+// copies); the first error.
 absl::StatusOr<TrainingResult> TrainOnServer(const std::shared_ptr<grpc::Channel>& channel,
                                              const TrainingSettings& settings);
 

@@ -181,8 +181,9 @@ TEST_P(ConformanceTest, DeclaredResetOptionsOfTheWrongTypeAreRefused) {
     std::unique_ptr<Env> env = Make();
     const absl::Status refused = env->Reset(0, {{option.name, Value(Struct{})}}).status();
     EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << option.name;
-    EXPECT_THAT(refused.message(), HasSubstr(absl::StrCat(GetParam(), ": reset option '",
-                                                          option.name, "' must be a ")));
+    const char* article = option.type == KwargType::kInt ? "' must be an " : "' must be a ";
+    EXPECT_THAT(refused.message(),
+                HasSubstr(absl::StrCat(GetParam(), ": reset option '", option.name, article)));
   }
 }
 
