@@ -1,5 +1,5 @@
-// AgentFile: the file format of the neural agents (DQN, DDPG), shared by both so that each
-// refuses the other's files with a clear message.
+// AgentFile: the file format of the neural agents (DQN, DDPG, TD3, SAC), shared by all so that
+// each refuses the others' files with a clear message.
 #ifndef GYMRPC_RL_AGENTS_AGENT_FILE_H_
 #define GYMRPC_RL_AGENTS_AGENT_FILE_H_
 
@@ -13,8 +13,8 @@
 
 namespace gymrpc::agents {
 
-// The file format of the neural agents (DQN, DDPG): a text header of "key value" lines, the
-// first "gymrpc-agent 1" and one of them "kind NAME", ended by "end", then each network as a
+// The file format of the neural agents (DQN, DDPG, TD3, SAC): a text header of "key value" lines,
+// the first "gymrpc-agent 1" and one of them "kind NAME", ended by "end", then each network as a
 // line with its byte count followed by nn::SerializeMlp bytes (nn/mlp_file.h).
 struct AgentFile {
   std::map<std::string, std::string> fields;  // includes "kind"

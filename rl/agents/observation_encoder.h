@@ -1,4 +1,4 @@
-// ObservationEncoder: how the neural agents (DQN, DDPG) turn an observation into their
+// ObservationEncoder: how the neural agents (DQN, DDPG, TD3, SAC) turn an observation into their
 // networks' input vector. Discrete observations become one-hot vectors; Box observations their
 // values, optionally rescaled by the space's bounds.
 //
@@ -11,7 +11,7 @@
 // spaces and this setting (unlike a running normalisation such as Stable-Baselines3's
 // VecNormalize).
 //
-// Hyperparameter (gymrpc-train flag, DQN and DDPG):
+// Hyperparameter (gymrpc-train flag, every neural agent):
 //   observation_scaling   none   none or bounds
 #ifndef GYMRPC_RL_AGENTS_OBSERVATION_ENCODER_H_
 #define GYMRPC_RL_AGENTS_OBSERVATION_ENCODER_H_

@@ -1,6 +1,6 @@
 // BasicMlp: a multilayer perceptron (dense layers) with a hand-written backward pass, the network
-// of the DQN and DDPG agents. Mlp is the float network the agents train; BasicMlp<double> is the
-// same code in double, for gradient checks.
+// of the neural agents (DQN, DDPG, TD3, SAC). Mlp is the float network the agents train;
+// BasicMlp<double> is the same code in double, for gradient checks.
 //
 // Shape. Layer sizes (input, hidden..., output), e.g. 4-64-64-2; every hidden layer uses the
 // hidden activation, the last layer the output activation. Layer l maps

@@ -33,8 +33,9 @@ absl::StatusOr<TrainingResult> TrainVector(client::VectorEnv& envs, client::Env&
   }
   if (!agent.LearnsFromInterleavedSteps()) {
     return absl::InvalidArgumentError(
-        "this agent learns from the action it chooses next (on-policy), so the steps of "
-        "several copies cannot be interleaved; train it with Train on one environment");
+        "this agent learns from consecutive steps of one episode (SARSA from the action it "
+        "chooses next, DQN with n_steps > 1 from n-step returns), so the steps of several "
+        "copies cannot be interleaved; train it on one environment (without --num_envs)");
   }
   ASSIGN_OR_RETURN(std::unique_ptr<TrainingBookkeeping> training,
                    TrainingBookkeeping::Start(eval_env, agent, options));

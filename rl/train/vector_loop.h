@@ -11,7 +11,8 @@
 // observation, and the transition's own next observation comes from info["final_obs"], so a
 // truncated episode still bootstraps from where it was cut (NEXT_STEP would need one wasted
 // step per episode and DISABLED a reset call). Agents that learn only from the Experience they
-// are shown (Agent::LearnsFromInterleavedSteps: Q-learning, DQN, DDPG) qualify; SARSA does not.
+// are shown (Agent::LearnsFromInterleavedSteps: Q-learning, DQN with 1-step targets, DDPG, TD3,
+// SAC) qualify; SARSA and n-step DQN, which learn from consecutive steps of one episode, do not.
 #ifndef GYMRPC_RL_TRAIN_VECTOR_LOOP_H_
 #define GYMRPC_RL_TRAIN_VECTOR_LOOP_H_
 

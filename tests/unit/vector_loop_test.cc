@@ -102,7 +102,8 @@ TEST(VectorLoopTest, OtherAutoresetModesAndOnPolicyAgentsAreRefused) {
   ASSERT_TRUE(sarsa.ok()) << sarsa.status();
   absl::Status refused = TrainVector(*same_step, *eval_env, **sarsa, {.max_steps = 10}).status();
   EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(refused.message().find("on-policy"), absl::string_view::npos);
+  EXPECT_NE(refused.message().find("consecutive steps of one episode"), absl::string_view::npos);
+  EXPECT_NE(refused.message().find("without --num_envs"), absl::string_view::npos);
 }
 
 }  // namespace
