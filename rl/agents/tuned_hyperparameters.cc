@@ -99,6 +99,16 @@ const std::vector<Tuned>& Table() {
         {"discount", "0.98"},
         {"batch_size", "128"},
         {"noise_sigma", "0.1"}}},
+      // DDPG's elevator settings, with an update every second step: half the cost per step of
+      // the long runs of docs/case_study.md (alone and residual), which use these values.
+      {"td3",
+       "Elevator-v0",
+       {{"observation_scaling", "bounds"},
+        {"hidden", "64,64"},
+        {"discount", "0.98"},
+        {"batch_size", "128"},
+        {"noise_sigma", "0.1"},
+        {"train_frequency", "2"}}},
   };
   return *table;
 }

@@ -20,7 +20,8 @@ TEST(TunedHyperparametersTest, EveryAgentAcceptsItsSettingsWhole) {
   const std::vector<std::pair<std::string, std::string>> pairs = {
       {"q_learning", "Taxi-v3"},   {"sarsa", "Taxi-v3"},           {"dqn", "CartPole-v1"},
       {"ddpg", "Pendulum-v1"},     {"td3", "Pendulum-v1"},         {"sac", "Pendulum-v1"},
-      {"ddpg", "PendulumCart-v0"}, {"dqn", "ElevatorDiscrete-v0"}, {"ddpg", "Elevator-v0"}};
+      {"ddpg", "PendulumCart-v0"}, {"dqn", "ElevatorDiscrete-v0"}, {"ddpg", "Elevator-v0"},
+      {"td3", "Elevator-v0"}};
   for (const auto& [agent, env_id] : pairs) {
     SCOPED_TRACE(agent + " on " + env_id);
     absl::StatusOr<std::map<std::string, std::string>> tuned = TunedHyperparameters(agent, env_id);
