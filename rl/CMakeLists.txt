@@ -45,6 +45,7 @@ add_library(gymrpc::agents ALIAS gymrpc_agents)
 add_library(gymrpc_train
   train/checkpoint.cc
   train/command_line.cc
+  train/tool_main.cc
   train/connection_flags.cc
   train/csv_writer.cc
   train/episode_trace.cc

@@ -48,6 +48,7 @@
 #include "rl/sweep/sweep_flags.h"
 #include "rl/sweep/sweep_progress.h"
 #include "rl/sweep/train_sweep_run.h"
+#include "rl/train/tool_main.h"
 
 extern char** environ;
 
@@ -290,14 +291,6 @@ absl::StatusOr<int> Run(int argc, char** argv) {
 }  // namespace gymrpc::sweep
 
 int main(int argc, char** argv) {
-  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::cout << gymrpc::sweep::kSweepUsage;
-    return 0;
-  }
-  absl::StatusOr<int> exit_code = gymrpc::sweep::Run(argc, argv);
-  if (!exit_code.ok()) {
-    std::cerr << "gymrpc-sweep: " << exit_code.status() << " (--help lists the flags)\n";
-    return 1;
-  }
-  return *exit_code;
+  return gymrpc::train::ToolMain(argc, argv, "gymrpc-sweep", gymrpc::sweep::kSweepUsage,
+                                 gymrpc::sweep::Run);
 }

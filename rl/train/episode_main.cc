@@ -25,6 +25,7 @@
 #include "rl/train/connection_flags.h"
 #include "rl/train/episode_trace.h"
 #include "rl/train/frame_stack_observation.h"
+#include "rl/train/tool_main.h"
 #include "rl/train/training_settings.h"
 #include "rl/train/training_setup.h"
 
@@ -119,13 +120,9 @@ absl::Status Run(int argc, char** argv) {
 }  // namespace gymrpc::train
 
 int main(int argc, char** argv) {
-  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::cout << gymrpc::train::kUsage;
-    return 0;
-  }
-  if (absl::Status status = gymrpc::train::Run(argc, argv); !status.ok()) {
-    std::cerr << "gymrpc-episode: " << status << "\n" << gymrpc::train::kUsage;
-    return 1;
-  }
-  return 0;
+  return gymrpc::train::ToolMain(argc, argv, "gymrpc-episode", gymrpc::train::kUsage,
+                                 [](int count, char** arguments) -> absl::StatusOr<int> {
+                                   RETURN_IF_ERROR(gymrpc::train::Run(count, arguments));
+                                   return 0;
+                                 });
 }

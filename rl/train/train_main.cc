@@ -31,6 +31,7 @@
 #include "rl/train/connection_flags.h"
 #include "rl/train/evaluation.h"
 #include "rl/train/loop.h"
+#include "rl/train/tool_main.h"
 #include "rl/train/training_settings.h"
 #include "rl/train/training_setup.h"
 #include "rl/train/vector_loop.h"
@@ -206,13 +207,9 @@ absl::Status Run(int argc, char** argv) {
 }  // namespace gymrpc::train
 
 int main(int argc, char** argv) {
-  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::cout << gymrpc::train::kUsage;
-    return 0;
-  }
-  if (absl::Status status = gymrpc::train::Run(argc, argv); !status.ok()) {
-    std::cerr << "gymrpc-train: " << status << "\n" << gymrpc::train::kUsage;
-    return 1;
-  }
-  return 0;
+  return gymrpc::train::ToolMain(argc, argv, "gymrpc-train", gymrpc::train::kUsage,
+                                 [](int count, char** arguments) -> absl::StatusOr<int> {
+                                   RETURN_IF_ERROR(gymrpc::train::Run(count, arguments));
+                                   return 0;
+                                 });
 }
