@@ -2,6 +2,7 @@
 add_library(gymrpc_common
   atomic_file.cc
   env_spec.cc
+  message_text.cc
   rng.cc
   space.cc
   tensor.cc

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "common/message_text.h"
 
 namespace gymrpc {
 namespace {
@@ -120,9 +121,10 @@ absl::Status Space::Validate(const Tensor& x, absl::string_view what) const {
                                                          "; values must be finite numbers"));
         }
         if (v < low_[i] || v > high_[i]) {
-          return absl::InvalidArgumentError(absl::StrCat(what, "[", i, "] = ", v, " is outside ",
-                                                         ToString(), ": expected a value in [",
-                                                         low_[i], ", ", high_[i], "]"));
+          // Exact, not StrCat's 6 digits: 1 + 1e-9 would read "1 is outside [-1, 1]".
+          return absl::InvalidArgumentError(absl::StrCat(
+              what, "[", i, "] = ", ExactNumber(v), " is outside ", ToString(),
+              ": expected a value in [", ExactNumber(low_[i]), ", ", ExactNumber(high_[i]), "]"));
         }
       }
       return absl::OkStatus();

@@ -1,5 +1,6 @@
 gymrpc_add_test(NAME rng_test SOURCES rng_test.cc LIBS gymrpc_common)
 gymrpc_add_test(NAME space_test SOURCES space_test.cc LIBS gymrpc_common)
+gymrpc_add_test(NAME message_text_test SOURCES message_text_test.cc LIBS gymrpc_common)
 gymrpc_add_test(NAME tensor_test SOURCES tensor_test.cc LIBS gymrpc_common)
 gymrpc_add_test(NAME tensor_value_test SOURCES tensor_value_test.cc LIBS gymrpc_common)
 gymrpc_add_test(NAME thread_pool_test SOURCES thread_pool_test.cc LIBS gymrpc_common)

@@ -69,6 +69,16 @@ TEST(BoxSpaceTest, ContainsChecksShapeDtypeBoundsAndFiniteness) {
   EXPECT_FALSE(unbounded.Contains(Tensor::Vector(std::vector<double>{inf})));
 }
 
+TEST(BoxSpaceTest, AValueJustOutsideIsShownExactly) {
+  const Space space = Space::Box(-1.0, 1.0, {1}, DType::kFloat64);
+  const absl::Status status =
+      space.Validate(Tensor::Vector(std::vector<double>{1.0 + 1e-9}), "action");
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  // Six significant digits would say "= 1 is outside", naming no problem.
+  EXPECT_THAT(std::string(status.message()), HasSubstr("action[0] = 1.000000001 is outside"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("expected a value in [-1, 1]"));
+}
+
 TEST(BoxSpaceTest, Float32BoundsAreRoundedLikeGymnasium) {
   const Space space = Space::Box(-0.1, 0.1, {1});
   EXPECT_EQ(space.high()[0], static_cast<double>(0.1f));
