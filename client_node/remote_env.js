@@ -28,7 +28,9 @@ class RemoteEnv {
     // The opaque handle naming the environment on the server.
     this.handle = made.handle;
     // gymrpc.v1.EnvSpec: id, spaces, max_episode_steps, render_modes, and the KwargSpec lists
-    // kwargs (what make accepts) and reset_options (what reset accepts), ...
+    // kwargs (what make accepts) and reset_options (what reset accepts), each with its type,
+    // default_value, choices, min and max, and its size limits max_items (lists) and
+    // max_string_bytes (strings; int64s, so decimal strings here), ...
     this.spec = made.spec;
     this.observationSpace = made.spec.observation_space;
     this.actionSpace = made.spec.action_space;

@@ -42,7 +42,12 @@ class Env {
   virtual absl::StatusOr<RenderFrame> Render() = 0;
 
   // Gymnasium's env.unwrapped.P for environments with a finite, known model; nullptr otherwise.
+  // An environment may build it at the first call (GridWorld-v0 does: a large map's model is
+  // megabytes), so, like every call, one at a time.
   virtual const TransitionModel* transition_model() const { return nullptr; }
+  // Whether transition_model() gives one; an environment that builds it lazily says so without
+  // building it.
+  virtual bool has_transition_model() const { return transition_model() != nullptr; }
 };
 
 // The part every concrete environment shares: a generator that follows Gymnasium's rule (seeded

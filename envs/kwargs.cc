@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "common/message_text.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::envs {
@@ -42,9 +43,11 @@ bool HasType(const Value& v, KwargType type) {
 }
 
 std::string RangeText(const KwargSpec& spec) {
-  if (spec.min && spec.max) return absl::StrCat("in [", *spec.min, ", ", *spec.max, "]");
-  if (spec.min) return absl::StrCat(">= ", *spec.min);
-  return absl::StrCat("<= ", *spec.max);
+  if (spec.min && spec.max) {
+    return absl::StrCat("in [", ExactNumber(*spec.min), ", ", ExactNumber(*spec.max), "]");
+  }
+  if (spec.min) return absl::StrCat(">= ", ExactNumber(*spec.min));
+  return absl::StrCat("<= ", ExactNumber(*spec.max));
 }
 
 // "CartPole-v1: reset option 'low'", the start of every message about one key.
@@ -55,12 +58,42 @@ std::string Subject(absl::string_view env_id, ArgumentKind kind, const KwargSpec
 absl::Status CheckNumber(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec,
                          double x) {
   if (!std::isfinite(x)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(Subject(env_id, kind, spec), " must be a finite number, got ", x));
+    return absl::InvalidArgumentError(absl::StrCat(
+        Subject(env_id, kind, spec), " must be a finite number, got ", ExactNumber(x)));
   }
   if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(Subject(env_id, kind, spec), " must be ", RangeText(spec), ", got ", x));
+    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), " must be ",
+                                                   RangeText(spec), ", got ", ExactNumber(x)));
+  }
+  return absl::OkStatus();
+}
+
+// The declared limits on a string's bytes and a list's values; checked before anything else
+// reads the value, so that a huge one costs no more than its length.
+absl::Status CheckSize(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec,
+                       const Value& v) {
+  auto string_fits = [&](const Value& e) {
+    return !e.is_string() || !spec.max_string_bytes ||
+           static_cast<int64_t>(e.string_value().size()) <= *spec.max_string_bytes;
+  };
+  if (!string_fits(v)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        Subject(env_id, kind, spec), " may have at most ", *spec.max_string_bytes, " bytes, got ",
+        v.string_value().size(), " (\"", ShortForMessage(v.string_value()), "\")"));
+  }
+  if (!v.is_list()) return absl::OkStatus();
+  const List& items = v.list_value();
+  if (spec.max_items && static_cast<int64_t>(items.size()) > *spec.max_items) {
+    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec),
+                                                   " may have at most ", *spec.max_items,
+                                                   " values, got ", items.size()));
+  }
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (!string_fits(items[i])) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          Subject(env_id, kind, spec), " may have strings of at most ", *spec.max_string_bytes,
+          " bytes, but value ", i, " has ", items[i].string_value().size()));
+    }
   }
   return absl::OkStatus();
 }
@@ -68,15 +101,16 @@ absl::Status CheckNumber(absl::string_view env_id, ArgumentKind kind, const Kwar
 absl::Status CheckValue(absl::string_view env_id, ArgumentKind kind, const KwargSpec& spec,
                         const Value& v) {
   if (!HasType(v, spec.type)) {
-    return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), " must be a ",
-                                                   KwargTypeName(spec.type), ", got ",
-                                                   v.DebugString(), " (", v.kind_name(), ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(Subject(env_id, kind, spec), " must be a ", KwargTypeName(spec.type), ", got ",
+                     ShortForMessage(v.DebugString()), " (", v.kind_name(), ")"));
   }
+  RETURN_IF_ERROR(CheckSize(env_id, kind, spec, v));
   if (spec.type == KwargType::kString && !spec.choices.empty() &&
       std::find(spec.choices.begin(), spec.choices.end(), v.string_value()) == spec.choices.end()) {
     return absl::InvalidArgumentError(absl::StrCat(Subject(env_id, kind, spec), " must be one of ",
                                                    absl::StrJoin(spec.choices, ", "), "; got \"",
-                                                   v.string_value(), "\""));
+                                                   ShortForMessage(v.string_value()), "\""));
   }
   if (v.is_number()) return CheckNumber(env_id, kind, spec, v.number_value());
   if (spec.type == KwargType::kDoubleList) {
@@ -105,7 +139,7 @@ absl::Status Kwargs::Validate(absl::string_view env_id, const std::vector<KwargS
       std::vector<std::string> known;
       for (const KwargSpec& s : specs) known.push_back(s.name);
       return absl::InvalidArgumentError(absl::StrCat(
-          env_id, ": unknown ", Noun(kind), " '", name, "'; ",
+          env_id, ": unknown ", Noun(kind), " '", ShortForMessage(name), "'; ",
           known.empty()
               ? absl::StrCat(env_id, " takes no ", Noun(kind), "s")
               : absl::StrCat("accepted ", Noun(kind), "s: ", absl::StrJoin(known, ", "))));

@@ -28,7 +28,9 @@ enum class ArgumentKind {
 class Kwargs {
  public:
   // InvalidArgument naming the key and what is allowed for an unknown key, a value of the wrong
-  // type or one out of range. `env_id` goes into the messages.
+  // type, one out of range, or a list or string over its spec's max_items or max_string_bytes.
+  // `env_id` goes into the messages; what the client gave is echoed shortened
+  // (ShortForMessage), its numbers exactly.
   static absl::StatusOr<Kwargs> Parse(absl::string_view env_id, const std::vector<KwargSpec>& specs,
                                       const Struct& given,
                                       ArgumentKind kind = ArgumentKind::kKwarg);

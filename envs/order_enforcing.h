@@ -36,6 +36,7 @@ class OrderEnforcing : public Env {
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
   const TransitionModel* transition_model() const override { return env_->transition_model(); }
+  bool has_transition_model() const override { return env_->has_transition_model(); }
 
  private:
   enum class Phase { kNeedsReset, kRunning, kTerminated, kTruncated };

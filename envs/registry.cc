@@ -6,6 +6,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "common/message_text.h"
 #include "common/status_macros.h"
 #include "envs/order_enforcing.h"
 #include "envs/time_limit.h"
@@ -24,6 +25,17 @@ std::optional<absl::string_view> NameOf(absl::string_view id) {
   return id.substr(0, dash);
 }
 
+// Gives every list and string of `specs` that declares no limit the default one (env_spec.h).
+void FillInSizeLimits(std::vector<KwargSpec>& specs) {
+  for (KwargSpec& spec : specs) {
+    const bool is_list = spec.type == KwargType::kDoubleList || spec.type == KwargType::kStringList;
+    if (is_list && !spec.max_items) spec.max_items = kDefaultMaxItems;
+    const bool has_strings = spec.type == KwargType::kStringList ||
+                             (spec.type == KwargType::kString && spec.choices.empty());
+    if (has_strings && !spec.max_string_bytes) spec.max_string_bytes = kDefaultMaxStringBytes;
+  }
+}
+
 }  // namespace
 
 absl::Status Registry::Register(EnvSpec spec, EnvFactory factory) {
@@ -37,6 +49,8 @@ absl::Status Registry::Register(EnvSpec spec, EnvFactory factory) {
                      absl::StrJoin(spec.render_modes, ", "),
                      ", but an environment is not told which it was made with: declare one"));
   }
+  FillInSizeLimits(spec.kwargs);
+  FillInSizeLimits(spec.reset_options);
   const std::string id = spec.id;
   if (!entries_.emplace(id, Entry{std::move(spec), std::move(factory)}).second) {
     return absl::AlreadyExistsError(
@@ -61,12 +75,19 @@ absl::StatusOr<const EnvSpec*> Registry::Find(absl::string_view id) const {
     if (name && NameOf(known) == name) same_name.push_back(known);
   }
   if (!same_name.empty()) {
-    return absl::NotFoundError(absl::StrCat("environment '", id,
+    return absl::NotFoundError(absl::StrCat("environment '", ShortForMessage(id),
                                             "' is not registered; versions of ", *name,
                                             " here: ", absl::StrJoin(same_name, ", ")));
   }
-  return absl::NotFoundError(absl::StrCat(
-      "environment '", id, "' is not registered; registered ids: ", absl::StrJoin(all, ", ")));
+  return absl::NotFoundError(
+      absl::StrCat("environment '", ShortForMessage(id),
+                   "' is not registered; registered ids: ", absl::StrJoin(all, ", ")));
+}
+
+absl::StatusOr<int64_t> Registry::HeldBytes(absl::string_view id, const Struct& kwargs) const {
+  ASSIGN_OR_RETURN(const EnvSpec* spec, Find(id));
+  ASSIGN_OR_RETURN(Kwargs parsed, Kwargs::Parse(id, spec->kwargs, kwargs));
+  return spec->held_bytes ? spec->held_bytes(parsed.values()) : kDefaultHeldBytes;
 }
 
 absl::StatusOr<std::unique_ptr<Env>> Registry::Make(absl::string_view id, const Struct& kwargs,
@@ -76,7 +97,8 @@ absl::StatusOr<std::unique_ptr<Env>> Registry::Make(absl::string_view id, const 
   if (!render_mode.empty() && std::find(spec->render_modes.begin(), spec->render_modes.end(),
                                         render_mode) == spec->render_modes.end()) {
     return absl::InvalidArgumentError(absl::StrCat(
-        id, ": render_mode '", render_mode, "' is not declared; declared render modes: ",
+        id, ": render_mode '", ShortForMessage(render_mode),
+        "' is not declared; declared render modes: ",
         spec->render_modes.empty() ? "none" : absl::StrJoin(spec->render_modes, ", ")));
   }
   if (max_episode_steps && *max_episode_steps <= 0) {

@@ -28,13 +28,19 @@ using EnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(const Kwar
 class Registry {
  public:
   // AlreadyExists for an id registered twice, InvalidArgument for an id not of the form
-  // "Name-vN" or a spec that declares more than one render mode.
+  // "Name-vN" or a spec that declares more than one render mode. The lists and strings among
+  // the spec's kwargs and reset options that declare no size limit get the defaults
+  // (kDefaultMaxItems, kDefaultMaxStringBytes), which List then shows.
   absl::Status Register(EnvSpec spec, EnvFactory factory);
 
   // Every spec, ordered by id.
   std::vector<const EnvSpec*> List() const;
   // NotFound, naming the registered versions or ids, for an unknown id.
   absl::StatusOr<const EnvSpec*> Find(absl::string_view id) const;
+
+  // What an environment of `id` made with `kwargs` would hold, in bytes (EnvSpec::held_bytes),
+  // without making it; Find's and Make's errors for an unknown id or bad kwargs.
+  absl::StatusOr<int64_t> HeldBytes(absl::string_view id, const Struct& kwargs = {}) const;
 
   // Makes `id` as gymnasium.make does: validates the kwargs and the render mode, builds the
   // environment and wraps it in the time limit (the spec's, or `max_episode_steps` when given)

@@ -21,6 +21,7 @@ class TimeLimit : public Env {
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override { return env_->Render(); }
   const TransitionModel* transition_model() const override { return env_->transition_model(); }
+  bool has_transition_model() const override { return env_->has_transition_model(); }
 
   int elapsed_steps() const { return elapsed_steps_; }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -90,6 +91,15 @@ absl::StatusOr<VectorResetResult> VectorEnv::Reset(std::optional<uint64_t> seed,
     if (std::none_of(mask->begin(), mask->end(), [](bool b) { return b; })) {
       return absl::InvalidArgumentError("the reset mask marks no copy: mark at least one");
     }
+  }
+  // Copy i's seed is seed + i, which must not wrap: seed 2^64 - 1 would give copy 1 the seed 0,
+  // the same episodes as another run's seed 0, where Gymnasium refuses a seed it cannot take.
+  if (seed.has_value() && *seed > std::numeric_limits<uint64_t>::max() - (n - 1)) {
+    return absl::InvalidArgumentError(absl::StrCat("seed ", *seed, " is too large for ", n,
+                                                   " copies: copy i is reset with seed + i, so the "
+                                                   "seed may be at most 2^64 - ",
+                                                   n, " = ",
+                                                   std::numeric_limits<uint64_t>::max() - (n - 1)));
   }
   auto selected = [mask](size_t i) { return mask == nullptr || (*mask)[i]; };
   VectorResetResult result;

@@ -23,7 +23,8 @@
 // but allowed in every mode) resets only the copies it marks, still with seed + i, and clears
 // their pending autoreset; the others keep their last observation in the returned tensor (zeros
 // before their first reset, as in Gymnasium's buffer) and get an empty info. The mask has N
-// entries, at least one true (InvalidArgument otherwise).
+// entries, at least one true (InvalidArgument otherwise). A seed above 2^64 - N, which would
+// wrap some copy's seed around to a small one, is InvalidArgument too, changing nothing.
 //
 // ## Step(actions)
 // Everything is checked before any copy moves, so that a refused call changes nothing: every

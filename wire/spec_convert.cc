@@ -33,6 +33,8 @@ void KwargSpecToProto(const KwargSpec& kwarg, v1::KwargSpec* proto) {
   for (const std::string& choice : kwarg.choices) proto->add_choices(choice);
   if (kwarg.min) proto->set_min(*kwarg.min);
   if (kwarg.max) proto->set_max(*kwarg.max);
+  if (kwarg.max_items) proto->set_max_items(*kwarg.max_items);
+  if (kwarg.max_string_bytes) proto->set_max_string_bytes(*kwarg.max_string_bytes);
 }
 
 void EnvSpecToProto(const EnvSpec& spec, const Space& observation_space, const Space& action_space,

@@ -102,6 +102,12 @@ describe('the Node.js client against gymrpc-server', { timeout: 240_000 }, () =>
     assert.deepEqual(env.spec.kwargs.map((kwarg) => kwarg.name), ['is_rainy', 'fickle_passenger']);
     assert.equal(env.spec.kwargs[0].type, 'KWARG_TYPE_BOOL');
     assert.ok(Array.isArray(env.spec.reset_options));
+    // A list's size limits, published with it (int64s: decimal strings).
+    const grid = await RemoteEnv.make(target, 'GridWorld-v0');
+    const map = grid.spec.kwargs.find((kwarg) => kwarg.name === 'map');
+    assert.equal(map.max_items, '100');
+    assert.equal(map.max_string_bytes, '100');
+    await grid.close();
 
     const reset = await env.reset({ seed });
     assert.equal(reset.observation, gymnasiumResetObservation(seed));

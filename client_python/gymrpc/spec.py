@@ -31,6 +31,10 @@ class KwargSpec:
     # For numbers, the inclusive bounds of each value, when bounded.
     min: float | None = None
     max: float | None = None
+    # For lists, the most values; for strings (and each string of a list), the most UTF-8
+    # bytes. The server refuses longer ones.
+    max_items: int | None = None
+    max_string_bytes: int | None = None
 
     @classmethod
     def from_proto(cls, message: env_service_pb2.KwargSpec) -> KwargSpec:
@@ -39,7 +43,10 @@ class KwargSpec:
                    default=structs.from_value(message.default_value),
                    description=message.description, choices=tuple(message.choices),
                    min=message.min if message.HasField("min") else None,
-                   max=message.max if message.HasField("max") else None)
+                   max=message.max if message.HasField("max") else None,
+                   max_items=message.max_items if message.HasField("max_items") else None,
+                   max_string_bytes=(message.max_string_bytes
+                                     if message.HasField("max_string_bytes") else None))
 
 
 @dataclasses.dataclass

@@ -31,17 +31,24 @@ class GridWorld final : public EnvBase {
         cols_(static_cast<int>(config_.map.front().size())),
         observation_space_(Space::Discrete(int64_t{rows_} * cols_)),
         action_space_(Space::Discrete(kNumActions)),
-        model_(BuildModel()),
         state_(StartState()) {}
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
-  const TransitionModel* transition_model() const override { return &model_; }
+  // Built at the first call: a 100x100 map with four-way slip has a model of 6.6 MB that takes
+  // 44 ms to build, which most clients never ask for.
+  const TransitionModel* transition_model() const override {
+    if (!model_) model_ = BuildModel();
+    return &*model_;
+  }
+  bool has_transition_model() const override { return true; }
 
   absl::StatusOr<StepResult> Step(const Tensor& action) override {
     const int64_t a = action.AsInt64(0);
-    const std::vector<Transition>& outcomes = model_.outcomes(state_, a);
-    const Transition& t = outcomes[CategoricalSample(outcomes, rng())];
+    // The model's outcomes of (state, a), whether or not the model was built.
+    step_outcomes_.clear();
+    AddOutcomes(state_, static_cast<int>(a), step_outcomes_);
+    const Transition& t = step_outcomes_[CategoricalSample(step_outcomes_, rng())];
     state_ = t.next_state;
     last_action_ = static_cast<int>(a);
     return StepResult{Tensor::Scalar(t.next_state), t.reward, t.terminated, false,
@@ -100,32 +107,36 @@ class GridWorld final : public EnvBase {
     }
   }
 
+  // Appends the outcomes of taking `action` in `state` to `outcomes`, merged by next state in
+  // the order of `slip`'s first mention of each.
+  void AddOutcomes(int64_t state, int action, std::vector<Transition>& outcomes) const {
+    const char cell = Cell(state);
+    if (IsGridWorldTerminalCell(cell) || cell == '#') {
+      outcomes.push_back({1.0, state, 0.0, IsGridWorldTerminalCell(cell)});
+      return;
+    }
+    // Directions of forward, left turn, right turn and back, in the order of `slip`.
+    const int directions[kNumActions] = {action, (action + 1) % 4, (action + 3) % 4,
+                                         (action + 2) % 4};
+    for (int k = 0; k < kNumActions; ++k) {
+      if (config_.slip[k] == 0.0) continue;
+      const int64_t next = Move(state, directions[k]);
+      auto same = std::find_if(outcomes.begin(), outcomes.end(),
+                               [&](const Transition& t) { return t.next_state == next; });
+      // The reward and termination depend only on (state, next), so outcomes merge cleanly.
+      if (same != outcomes.end()) {
+        same->probability += config_.slip[k];
+      } else {
+        outcomes.push_back(
+            {config_.slip[k], next, Reward(state, next), IsGridWorldTerminalCell(Cell(next))});
+      }
+    }
+  }
+
   TransitionModel BuildModel() const {
     TransitionModel model(int64_t{rows_} * cols_, kNumActions);
     for (int64_t s = 0; s < model.num_states(); ++s) {
-      const char cell = Cell(s);
-      for (int a = 0; a < kNumActions; ++a) {
-        std::vector<Transition>& outcomes = model.mutable_outcomes(s, a);
-        if (IsGridWorldTerminalCell(cell) || cell == '#') {
-          outcomes.push_back({1.0, s, 0.0, IsGridWorldTerminalCell(cell)});
-          continue;
-        }
-        // Directions of forward, left turn, right turn and back, in the order of `slip`.
-        const int directions[kNumActions] = {a, (a + 1) % 4, (a + 3) % 4, (a + 2) % 4};
-        for (int k = 0; k < kNumActions; ++k) {
-          if (config_.slip[k] == 0.0) continue;
-          const int64_t next = Move(s, directions[k]);
-          auto same = std::find_if(outcomes.begin(), outcomes.end(),
-                                   [&](const Transition& t) { return t.next_state == next; });
-          // The reward and termination depend only on (s, next), so outcomes merge cleanly.
-          if (same != outcomes.end()) {
-            same->probability += config_.slip[k];
-          } else {
-            outcomes.push_back(
-                {config_.slip[k], next, Reward(s, next), IsGridWorldTerminalCell(Cell(next))});
-          }
-        }
-      }
+      for (int a = 0; a < kNumActions; ++a) AddOutcomes(s, a, model.mutable_outcomes(s, a));
     }
     return model;
   }
@@ -135,7 +146,8 @@ class GridWorld final : public EnvBase {
   int cols_;
   Space observation_space_;
   Space action_space_;
-  TransitionModel model_;
+  mutable std::optional<TransitionModel> model_;
+  std::vector<Transition> step_outcomes_;  // Step's, kept to allocate once
   int64_t state_;
   std::optional<int> last_action_;
 };
@@ -152,6 +164,7 @@ EnvSpec GridWorldSpec() {
       .reward_threshold = std::nullopt,
       .render_modes = {"ansi"},
       .kwargs = GridWorldKwargs(),
+      .held_bytes = GridWorldHeldBytes,
   };
 }
 

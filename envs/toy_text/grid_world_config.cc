@@ -1,5 +1,6 @@
 #include "envs/toy_text/grid_world_config.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -11,13 +12,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/string_view.h"
+#include "common/gym_types.h"
 #include "common/status_macros.h"
 
 namespace gymrpc::envs {
 namespace {
 
 constexpr char kEnvId[] = "GridWorld-v0";
-constexpr size_t kMaxSide = 100;
+constexpr int64_t kMaxSide = 100;
 constexpr double kSlipTolerance = 1e-9;
 // The four neighbours of a cell, as (row, col) steps.
 constexpr std::array<std::pair<int, int>, 4> kNeighbours = {{{0, -1}, {1, 0}, {0, 1}, {-1, 0}}};
@@ -58,7 +60,7 @@ absl::StatusOr<std::pair<int, int>> ValidateMap(const std::vector<std::string>& 
   if (map.empty() || map.front().empty()) {
     return MapError("must have at least one row of at least one cell");
   }
-  if (map.size() > kMaxSide || map.front().size() > kMaxSide) {
+  if (map.size() > size_t{kMaxSide} || map.front().size() > size_t{kMaxSide}) {
     return MapError(absl::StrCat("may have at most ", kMaxSide, " rows of at most ", kMaxSide,
                                  " cells, got ", map.size(), " rows of ", map.front().size()));
   }
@@ -132,7 +134,10 @@ std::vector<KwargSpec> GridWorldKwargs() {
        .type = KwargType::kStringList,
        .default_value = Value(),
        .description = "Rows of cells, top first: S start, G goal, P pit, B power, # wall, . "
-                      "empty. Default (null): the preset's map."},
+                      "empty; at most 100 rows of at most 100 cells. Default (null): the "
+                      "preset's map.",
+       .max_items = kMaxSide,
+       .max_string_bytes = kMaxSide},
       {.name = "step_reward",
        .type = KwargType::kDouble,
        .default_value = Value(),
@@ -158,7 +163,8 @@ std::vector<KwargSpec> GridWorldKwargs() {
        .description = "Probabilities of moving forward, to the left, to the right and backwards "
                       "of the intended direction; 4 values summing to 1, e.g. [0.8, 0.1, 0.1, 0].",
        .min = 0.0,
-       .max = 1.0},
+       .max = 1.0,
+       .max_items = kGridWorldActions},
   };
 }
 
@@ -195,6 +201,40 @@ absl::StatusOr<GridWorldConfig> GridWorldConfigFromKwargs(const Kwargs& kwargs) 
   }
   for (size_t i = 0; i < slip.size(); ++i) config.slip[i] = slip[i];
   return config;
+}
+
+int64_t GridWorldHeldBytes(const Struct& kwargs) {
+  // What the environment object, its spaces and its wrappers take besides the map and model.
+  constexpr int64_t kFixedBytes = 1024;
+  // A std::string (longer rows spill to the heap), a std::vector of outcomes, a Transition,
+  // and what malloc adds to each allocation.
+  constexpr int64_t kStringBytes = sizeof(std::string);
+  constexpr int64_t kVectorBytes = sizeof(std::vector<Transition>);
+  constexpr int64_t kTransitionBytes = sizeof(Transition);
+  constexpr int64_t kAllocationBytes = 16;
+  int64_t rows = 0;
+  int64_t cols = 0;
+  const Value& map = kwargs.at("map");
+  if (map.is_list()) {
+    for (const Value& row : map.list_value()) {
+      cols = std::max(cols, static_cast<int64_t>(row.string_value().size()));
+    }
+    rows = static_cast<int64_t>(map.list_value().size());
+  } else {
+    const std::vector<std::string>& preset = FindPreset(kwargs.at("preset").string_value()).map;
+    rows = static_cast<int64_t>(preset.size());
+    cols = static_cast<int64_t>(preset.front().size());
+  }
+  // Each (state, action) has at most one outcome per nonzero slip probability, in a vector
+  // grown by doubling.
+  int64_t outcomes = 0;
+  for (const Value& p : kwargs.at("slip").list_value()) outcomes += p.number_value() != 0.0;
+  int64_t capacity = 1;
+  while (capacity < outcomes) capacity *= 2;
+  const int64_t row_bytes = kStringBytes + (cols > 15 ? cols + 1 + kAllocationBytes : 0);
+  const int64_t model_bytes = rows * cols * kGridWorldActions *
+                              (kVectorBytes + capacity * kTransitionBytes + kAllocationBytes);
+  return kFixedBytes + rows * row_bytes + model_bytes;
 }
 
 }  // namespace gymrpc::envs

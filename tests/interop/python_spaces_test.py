@@ -382,6 +382,9 @@ class SpecTest(unittest.TestCase):
         kwarg = message.kwargs.add(name="mode", type=env_service_pb2.KWARG_TYPE_STRING,
                                    description="how", choices=["a", "b"])
         kwarg.default_value.string_value = "a"
+        rows = message.kwargs.add(name="rows", type=env_service_pb2.KWARG_TYPE_STRING_LIST,
+                                  description="the map", max_items=100, max_string_bytes=100)
+        rows.default_value.null_value = 0
         option = message.reset_options.add(name="low", type=env_service_pb2.KWARG_TYPE_DOUBLE,
                                            description="lowest start", min=-1.0, max=0.0)
         option.default_value.number_value = -0.05
@@ -391,7 +394,9 @@ class SpecTest(unittest.TestCase):
         self.assertEqual((spec.id, spec.max_episode_steps, spec.kwargs),
                          ("Toy-v0", 50, {"mode": "b"}))
         self.assertEqual(spec.accepted_kwargs,
-                         (KwargSpec("mode", "string", "a", "how", ("a", "b")),))
+                         (KwargSpec("mode", "string", "a", "how", ("a", "b")),
+                          KwargSpec("rows", "string_list", None, "the map", max_items=100,
+                                    max_string_bytes=100)))
         self.assertEqual(spec.accepted_reset_options, (
             KwargSpec("low", "double", -0.05, "lowest start", (), -1.0, 0.0),
             KwargSpec("fixed", "bool", False, "")))

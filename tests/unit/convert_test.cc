@@ -147,7 +147,8 @@ EnvSpec HandMadeSpec() {
        .default_value = Value(List{1.0, 0.0}),
        .description = "slip probabilities",
        .min = 0.0,
-       .max = 1.0},
+       .max = 1.0,
+       .max_items = 2},
   };
   spec.reset_options = {
       {.name = "low",
@@ -166,7 +167,9 @@ EnvSpec HandMadeSpec() {
       {.name = "cells",
        .type = KwargType::kStringList,
        .default_value = Value(List{"a"}),
-       .description = "cells"},
+       .description = "cells",
+       .max_items = 10,
+       .max_string_bytes = 3},
   };
   return spec;
 }
@@ -180,6 +183,11 @@ void ExpectKwargSpec(const v1::KwargSpec& proto, const KwargSpec& kwarg, v1::Kwa
             kwarg.choices);
   EXPECT_EQ(proto.has_min() ? std::optional<double>(proto.min()) : std::nullopt, kwarg.min);
   EXPECT_EQ(proto.has_max() ? std::optional<double>(proto.max()) : std::nullopt, kwarg.max);
+  EXPECT_EQ(proto.has_max_items() ? std::optional<int64_t>(proto.max_items()) : std::nullopt,
+            kwarg.max_items);
+  EXPECT_EQ(proto.has_max_string_bytes() ? std::optional<int64_t>(proto.max_string_bytes())
+                                         : std::nullopt,
+            kwarg.max_string_bytes);
 }
 
 TEST(ConvertTest, SpecsCarryEveryFieldWithKwargsAndResetOptions) {

@@ -393,6 +393,39 @@ TEST(GridWorldTest, StepSamplesTheModelLikeCategoricalSample) {
   }
 }
 
+TEST(GridWorldTest, TheModelIsBuiltOnlyWhenAskedAndStepsFollowItEitherWay) {
+  const Struct kwargs = {{"preset", "robot"}, {"slip", List{0.7, 0.1, 0.1, 0.1}}};
+  std::unique_ptr<Env> asked = MakeOk(kwargs);
+  std::unique_ptr<Env> never_asked = MakeOk(kwargs);
+  ASSERT_TRUE(asked && never_asked);
+  EXPECT_TRUE(never_asked->has_transition_model());
+  ASSERT_NE(asked->transition_model(), nullptr);
+  EXPECT_EQ(asked->transition_model(), asked->transition_model());  // built once
+  EXPECT_EQ(Trajectory(*asked, 7), Trajectory(*never_asked, 7));
+  // Through the registry's wrappers too, without building it.
+  std::unique_ptr<Env> registered = MakeRegistered();
+  ASSERT_NE(registered, nullptr);
+  EXPECT_TRUE(registered->has_transition_model());
+}
+
+TEST(GridWorldTest, WhatAnEnvironmentHoldsGrowsWithItsCellsAndSlip) {
+  auto held = [](const Struct& given) {
+    absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("GridWorld-v0", GridWorldSpec().kwargs, given);
+    EXPECT_TRUE(kwargs.ok()) << kwargs.status();
+    return GridWorldSpec().held_bytes(kwargs->values());
+  };
+  // 1 KiB fixed, 3 rows of 4 cells in std::string, 12 states x 4 actions of one outcome each.
+  EXPECT_EQ(held({}), 1024 + 3 * 32 + 12 * 4 * (24 + 32 + 16));
+  std::vector<std::string> big(100, std::string(100, '.'));
+  big[0][0] = 'S';
+  big[99][99] = 'G';
+  // 100 rows of 100 cells on the heap, 10,000 states x 4 actions of up to four outcomes.
+  EXPECT_EQ(held({{"map", Strings(big)}, {"slip", List{0.7, 0.1, 0.1, 0.1}}}),
+            1024 + 100 * (32 + 101 + 16) + 10000 * 4 * (24 + 4 * 32 + 16));
+  EXPECT_LT(held({{"map", Strings(big)}}),
+            held({{"map", Strings(big)}, {"slip", List{0.8, 0.1, 0.1, 0.0}}}));
+}
+
 TEST(GridWorldTest, RenderShowsTheAgentAndTheLastAction) {
   std::unique_ptr<Env> env = MakeOk({});
   ASSERT_NE(env, nullptr);

@@ -30,6 +30,17 @@ const std::vector<KwargSpec>& Specs() {
        .min = 0,
        .max = 1},
       {.name = "rows", .type = KwargType::kStringList, .default_value = List{}, .description = "m"},
+      {.name = "grid",
+       .type = KwargType::kStringList,
+       .default_value = List{},
+       .description = "g",
+       .max_items = 3,
+       .max_string_bytes = 4},
+      {.name = "label",
+       .type = KwargType::kString,
+       .default_value = "",
+       .description = "l",
+       .max_string_bytes = 8},
   };
   return *specs;
 }
@@ -65,7 +76,7 @@ TEST(KwargsTest, UnknownKeyNamesTheKeyAndTheAcceptedOnes) {
   const std::string message = ErrorOf({{"slipery", true}});
   EXPECT_THAT(message, HasSubstr("Test-v0"));
   EXPECT_THAT(message, HasSubstr("unknown kwarg 'slipery'"));
-  EXPECT_THAT(message, HasSubstr("slippery, size, reward, preset, probs, rows"));
+  EXPECT_THAT(message, HasSubstr("slippery, size, reward, preset, probs, rows, grid, label"));
 }
 
 TEST(KwargsTest, WrongTypesAreRefusedWithTheExpectedType) {
@@ -82,6 +93,37 @@ TEST(KwargsTest, ValuesOutOfRangeOrChoiceAreRefused) {
   EXPECT_THAT(ErrorOf({{"probs", List{0.5, 1.5}}}), HasSubstr("'probs' must be in [0, 1]"));
   EXPECT_THAT(ErrorOf({{"preset", "c"}}), HasSubstr("'preset' must be one of a, b"));
   EXPECT_THAT(ErrorOf({{"reward", std::numeric_limits<double>::quiet_NaN()}}), HasSubstr("finite"));
+}
+
+TEST(KwargsTest, ValuesJustOutOfRangeAreShownExactly) {
+  // 6 significant digits would show 10 + 1e-9 as the bound itself, "got 10".
+  EXPECT_THAT(ErrorOf({{"reward", 10.000000001}}),
+              HasSubstr("'reward' must be in [-10, 10], got 10.000000001"));
+  EXPECT_THAT(ErrorOf({{"probs", List{0.5, 1.0 + 1e-12}}}), HasSubstr("got 1.000000000001"));
+}
+
+TEST(KwargsTest, ListsAndStringsOverTheirLimitsAreRefused) {
+  EXPECT_THAT(ErrorOf({{"grid", List{"a", "b", "c", "d"}}}),
+              HasSubstr("'grid' may have at most 3 values, got 4"));
+  EXPECT_THAT(ErrorOf({{"grid", List{"abcd", "abcde"}}}),
+              HasSubstr("'grid' may have strings of at most 4 bytes, but value 1 has 5"));
+  EXPECT_THAT(ErrorOf({{"label", "123456789"}}),
+              HasSubstr("'label' may have at most 8 bytes, got 9"));
+  EXPECT_TRUE(Kwargs::Parse("Test-v0", Specs(), {{"grid", List{"abcd", "", "ab"}}}).ok());
+  EXPECT_TRUE(Kwargs::Parse("Test-v0", Specs(), {{"label", "12345678"}}).ok());
+}
+
+TEST(KwargsTest, WhatTheClientSentIsEchoedShortened) {
+  const std::string huge(100000, 'x');
+  for (const Struct& given : std::vector<Struct>{{{huge, 1}},
+                                                 {{"preset", huge}},
+                                                 {{"label", huge}},
+                                                 {{"size", List(10000, Value(huge))}},
+                                                 {{"slippery", Struct{{huge, huge}}}}}) {
+    const std::string message = ErrorOf(given);
+    EXPECT_LT(message.size(), 400u) << message.substr(0, 400);
+    EXPECT_THAT(message, HasSubstr("..."));
+  }
 }
 
 TEST(KwargsTest, ResetOptionsAreCheckedAsKwargsAreAndSaySo) {

@@ -93,6 +93,74 @@ TEST(RegistryTest, RegistrationRefusesBadAndDuplicateIds) {
   EXPECT_EQ(registry.List().size(), 1u);
 }
 
+TEST(RegistryTest, AHugeIdOrRenderModeIsEchoedShortened) {
+  const Registry registry = MakeRegistry();
+  const std::string huge(10000, 'X');
+  const absl::Status unknown = registry.Find(huge).status();
+  EXPECT_EQ(unknown.code(), absl::StatusCode::kNotFound);
+  EXPECT_LT(unknown.message().size(), 300u);
+  EXPECT_THAT(std::string(unknown.message()), HasSubstr("... (10000 bytes)"));
+  const absl::Status mode = registry.Make("Counter-v1", {}, huge).status();
+  EXPECT_EQ(mode.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_LT(mode.message().size(), 300u);
+}
+
+TEST(RegistryTest, ListsAndStringsWithoutLimitsGetTheDefaults) {
+  Registry registry;
+  auto factory = [](const Kwargs&) -> absl::StatusOr<std::unique_ptr<Env>> {
+    return std::make_unique<CounterEnv>(1);
+  };
+  ASSERT_TRUE(
+      registry
+          .Register({.id = "Lists-v0",
+                     .kwargs = {{.name = "names", .type = KwargType::kStringList},
+                                {.name = "weights", .type = KwargType::kDoubleList, .max_items = 4},
+                                {.name = "mode", .type = KwargType::kString, .choices = {"a", "b"}},
+                                {.name = "label", .type = KwargType::kString},
+                                {.name = "size", .type = KwargType::kInt}},
+                     .reset_options = {{.name = "tag", .type = KwargType::kString}}},
+                    factory)
+          .ok());
+  const EnvSpec& spec = **registry.Find("Lists-v0");
+  EXPECT_EQ(spec.kwargs[0].max_items, kDefaultMaxItems);
+  EXPECT_EQ(spec.kwargs[0].max_string_bytes, kDefaultMaxStringBytes);
+  EXPECT_EQ(spec.kwargs[1].max_items, 4);  // declared
+  EXPECT_EQ(spec.kwargs[1].max_string_bytes, std::nullopt);
+  EXPECT_EQ(spec.kwargs[2].max_string_bytes, std::nullopt);  // one of its choices
+  EXPECT_EQ(spec.kwargs[3].max_string_bytes, kDefaultMaxStringBytes);
+  EXPECT_EQ(spec.kwargs[4].max_items, std::nullopt);
+  EXPECT_EQ(spec.reset_options[0].max_string_bytes, kDefaultMaxStringBytes);
+  EXPECT_EQ(registry.Make("Lists-v0", {{"names", List(kDefaultMaxItems + 1, Value("n"))}})
+                .status()
+                .code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(RegistryTest, HeldBytesIsWhatTheSpecDeclaresForTheKwargs) {
+  Registry registry = MakeRegistry();
+  EXPECT_EQ(*registry.HeldBytes("Counter-v1"), kDefaultHeldBytes);
+  auto factory = [](const Kwargs& kwargs) -> absl::StatusOr<std::unique_ptr<Env>> {
+    return std::make_unique<CounterEnv>(kwargs.GetInt("goal"));
+  };
+  ASSERT_TRUE(
+      registry
+          .Register(
+              {.id = "Costly-v0",
+               .kwargs = {{.name = "goal", .type = KwargType::kInt, .default_value = 10, .min = 1}},
+               .held_bytes =
+                   [](const Struct& kwargs) {
+                     return static_cast<int64_t>(kwargs.at("goal").number_value() * 1000);
+                   }},
+              factory)
+          .ok());
+  // The defaults fill in what is not given; bad kwargs get Make's errors.
+  EXPECT_EQ(*registry.HeldBytes("Costly-v0"), 10000);
+  EXPECT_EQ(*registry.HeldBytes("Costly-v0", {{"goal", 7}}), 7000);
+  EXPECT_EQ(registry.HeldBytes("Costly-v0", {{"goal", 0}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(registry.HeldBytes("Nope-v0").status().code(), absl::StatusCode::kNotFound);
+}
+
 TEST(RegistryTest, MakeValidatesKwargsRenderModeAndTimeLimit) {
   const Registry registry = MakeRegistry();
   EXPECT_EQ(registry.Make("Counter-v1", {{"goal", 0}}).status().code(),

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <ostream>
 #include <thread>
 
@@ -253,6 +254,26 @@ TEST(VectorEnvResetTest, BadMasksAndOptionsAreRefusedAndChangeNothing) {
   EXPECT_THAT(std::string(option.message()), HasSubstr("copy 0: "));
   // Both copies are still at 1, one step from the goal.
   ExpectStep(vec->Step(Ints({kRight, kRight})), {2, 2}, {10, 10}, {true, true}, {false, false});
+}
+
+TEST(VectorEnvResetTest, ASeedThatWouldWrapForSomeCopyIsRefusedAndChangesNothing) {
+  constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
+  auto vec = MakeVec("Taxi-v3", 3);
+  ASSERT_TRUE(vec->Reset(5, {}).ok());
+  absl::StatusOr<VectorStepResult> before = vec->Step(Ints({0, 0, 0}));
+  ASSERT_TRUE(before.ok()) << before.status();
+  // Copy 2 would get seed 2^64 + 1, that is 1.
+  for (uint64_t seed : {kMax, kMax - 1}) {
+    const absl::Status wraps = vec->Reset(seed, {}).status();
+    EXPECT_EQ(wraps.code(), absl::StatusCode::kInvalidArgument) << seed;
+    EXPECT_THAT(std::string(wraps.message()), HasSubstr("at most 2^64 - 3 = 18446744073709551613"));
+  }
+  // Nothing was reset: the episodes go on.
+  EXPECT_TRUE(vec->Step(Ints({0, 0, 0})).ok());
+  // The largest seed that fits gives copy 2 the seed 2^64 - 1, as a single environment takes it.
+  absl::StatusOr<VectorResetResult> largest = vec->Reset(kMax - 2, {});
+  ASSERT_TRUE(largest.ok()) << largest.status();
+  EXPECT_EQ(RowOf(largest->observations, 2), MakeSingle("Taxi-v3")->Reset(kMax, {})->observation);
 }
 
 // Options reach every copy, copy i exactly as a single environment reset with seed + i and
