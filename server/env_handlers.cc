@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "common/message_text.h"
 #include "common/status_macros.h"
 #include "glog/logging.h"
 #include "wire/convert.h"
@@ -17,7 +18,7 @@ namespace {
 void SpecToProto(const EnvSpec& spec, const envs::Env& env, std::optional<int> max_episode_steps,
                  v1::EnvSpec* proto) {
   wire::EnvSpecToProto(spec, env.observation_space(), env.action_space(),
-                       env.transition_model() != nullptr, max_episode_steps, proto);
+                       env.has_transition_model(), max_episode_steps, proto);
 }
 
 // The environment of a session that holds one; FailedPrecondition for a vector environment.
@@ -70,8 +71,9 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
   ASSIGN_OR_RETURN(const EnvSpec* spec, registry_.Find(request.env_id()));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
+  const Struct kwargs = wire::StructFromProto(request.kwargs());
   if (request.has_num_envs()) {
-    return MakeVector(caller, request, *spec, max_episode_steps, response);
+    return MakeVector(caller, request, *spec, kwargs, max_episode_steps, response);
   }
   if (request.autoreset_mode() != v1::AUTORESET_MODE_UNSPECIFIED) {
     return absl::InvalidArgumentError(
@@ -81,11 +83,13 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
     return absl::InvalidArgumentError(
         "pack_infos applies to vector environments: set num_envs too, or leave it false");
   }
+  // Charged before anything is built, so that a Make over a budget costs nothing.
+  ASSIGN_OR_RETURN(const int64_t held_bytes, registry_.HeldBytes(spec->id, kwargs));
+  RETURN_IF_ERROR(sessions_.CheckRoom(caller, 1, held_bytes));
   ASSIGN_OR_RETURN(std::unique_ptr<envs::Env> env,
-                   registry_.Make(request.env_id(), wire::StructFromProto(request.kwargs()),
-                                  request.render_mode(), max_episode_steps));
+                   registry_.Make(spec->id, kwargs, request.render_mode(), max_episode_steps));
   SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
-  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env), caller));
+  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env), caller, held_bytes));
   VLOG(1) << "made " << spec->id << " " << handle;
   response->set_handle(std::move(handle));
   return absl::OkStatus();
@@ -97,7 +101,8 @@ absl::Status EnvHandlers::Reset(const std::string& caller, const v1::ResetReques
 }
 
 absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRequest& request,
-                                     const EnvSpec& spec, std::optional<int> max_episode_steps,
+                                     const EnvSpec& spec, const Struct& kwargs,
+                                     std::optional<int> max_episode_steps,
                                      v1::MakeResponse* response) {
   const int num_envs = request.num_envs();
   if (num_envs < 1) {
@@ -124,15 +129,18 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
         "environments to render");
   }
   ASSIGN_OR_RETURN(AutoresetMode mode, wire::AutoresetModeFromProto(request.autoreset_mode()));
+  // Every copy costs what one environment does; charged before the copies are made.
+  ASSIGN_OR_RETURN(const int64_t copy_bytes, registry_.HeldBytes(spec.id, kwargs));
+  const int64_t held_bytes = copy_bytes * num_envs;
+  RETURN_IF_ERROR(sessions_.CheckRoom(caller, static_cast<size_t>(num_envs), held_bytes));
   ASSIGN_OR_RETURN(
       std::unique_ptr<envs::VectorEnv> vector_env,
-      envs::MakeVectorEnv(registry_, request.env_id(), num_envs,
-                          wire::StructFromProto(request.kwargs()), max_episode_steps, mode, pool_));
+      envs::MakeVectorEnv(registry_, spec.id, num_envs, kwargs, max_episode_steps, mode, pool_));
   wire::EnvSpecToProto(spec, vector_env->single_observation_space(),
                        vector_env->single_action_space(),
                        /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
-  ASSIGN_OR_RETURN(std::string handle,
-                   sessions_.Add(spec.id, std::move(vector_env), caller, request.pack_infos()));
+  ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec.id, std::move(vector_env), caller,
+                                                     request.pack_infos(), held_bytes));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
   response->set_handle(std::move(handle));
   response->set_num_envs(num_envs);
@@ -193,7 +201,7 @@ absl::Status EnvHandlers::Close(const std::string& caller, const v1::CloseReques
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
   RETURN_IF_ERROR(sessions_.Remove(request.handle(), caller));
-  VLOG(1) << "closed " << request.handle();
+  VLOG(1) << "closed " << ShortForMessage(request.handle());
   return absl::OkStatus();
 }
 
@@ -202,15 +210,15 @@ absl::Status EnvHandlers::GetTransitionModel(const std::string& caller,
                                              v1::GetTransitionModelResponse* response) {
   ASSIGN_OR_RETURN(std::shared_ptr<Session> session, sessions_.Get(request.handle(), caller));
   ASSIGN_OR_RETURN(envs::Env * env, SingleEnv(*session, "GetTransitionModel"));
-  // The model is built with the environment and never changes, so no lock is needed.
-  const TransitionModel* model = env->transition_model();
-  if (model == nullptr) {
+  if (!env->has_transition_model()) {
     return absl::FailedPreconditionError(
         absl::StrCat(session->env_id,
                      " has no transition model (its spec says has_transition_model: false); "
                      "only discrete environments publish one"));
   }
-  wire::TransitionModelToProto(*model, response);
+  // Locked: the environment may build its model at this first call.
+  std::lock_guard lock(session->mu);
+  wire::TransitionModelToProto(*env->transition_model(), response);
   return absl::OkStatus();
 }
 
@@ -287,6 +295,8 @@ absl::Status EnvHandlers::SessionRequest(const std::string& caller,
           "the first request of a session names its environment: set the handle that Make "
           "returned in its request");
     }
+    // A stream bound to a handle the caller cannot use would refuse every request after it.
+    RETURN_IF_ERROR(sessions_.Get(*named, caller).status());
     *bound_handle = *named;
   }
   absl::Status status;
@@ -295,8 +305,9 @@ absl::Status EnvHandlers::SessionRequest(const std::string& caller,
         "empty session request: set one of reset, step, render, vector_reset or vector_step");
   } else if (!named->empty() && *named != *bound_handle) {
     status = absl::InvalidArgumentError(
-        absl::StrCat("this session is bound to handle ", *bound_handle, "; a request for handle ",
-                     *named, " needs a session (or unary calls) of its own"));
+        absl::StrCat("this session is bound to handle ", ShortForMessage(*bound_handle),
+                     "; a request for handle ", ShortForMessage(*named),
+                     " needs a session (or unary calls) of its own"));
   } else if (request.has_reset()) {
     status = ResetHandle(caller, *bound_handle, request.reset(), response->mutable_reset());
   } else if (request.has_step()) {

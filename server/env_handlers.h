@@ -24,7 +24,8 @@ class EnvHandlers {
 
   // Every call names its `caller`, the identity the server's Authenticator gave it (empty
   // without authentication): the environments it makes are its own, and the handle of one it
-  // does not own is refused with PERMISSION_DENIED.
+  // does not own is refused with PERMISSION_DENIED. Make charges what the environment costs
+  // (Registry::HeldBytes) against the store's budgets before building anything.
   absl::Status ListEnvs(const std::string& caller, const v1::ListEnvsRequest& request,
                         v1::ListEnvsResponse* response) const;
   absl::Status Make(const std::string& caller, const v1::MakeRequest& request,
@@ -47,8 +48,9 @@ class EnvHandlers {
 
   // One request of a Session stream. `bound_handle` is the stream's handle, empty until its
   // first request names one. A refused request becomes response->error (and OK is returned:
-  // the stream goes on); non-OK only when the stream cannot go on (its first request names no
-  // handle).
+  // the stream goes on); non-OK only when the stream cannot go on: its first request names no
+  // handle, or one the caller cannot use (NOT_FOUND, PERMISSION_DENIED), which would refuse
+  // every later request too.
   absl::Status SessionRequest(const std::string& caller, const v1::SessionRequest& request,
                               std::string* bound_handle, v1::SessionResponse* response);
 
@@ -66,8 +68,8 @@ class EnvHandlers {
                                 const v1::VectorStepRequest& request,
                                 v1::VectorStepResponse* response);
   absl::Status MakeVector(const std::string& caller, const v1::MakeRequest& request,
-                          const EnvSpec& spec, std::optional<int> max_episode_steps,
-                          v1::MakeResponse* response);
+                          const EnvSpec& spec, const Struct& kwargs,
+                          std::optional<int> max_episode_steps, v1::MakeResponse* response);
 
   const envs::Registry& registry_;
   SessionStore& sessions_;

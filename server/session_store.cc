@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/time/time.h"
+#include "common/message_text.h"
 #include "common/status_macros.h"
 #include "glog/logging.h"
 
@@ -15,15 +17,17 @@ namespace {
 // How many closed handles the store remembers for its error messages.
 constexpr size_t kRememberedClosedHandles = 4096;
 
-// Echo at most this much of a client's handle in a message.
-std::string Shorten(const std::string& handle) {
-  constexpr size_t kMax = 64;
-  return handle.size() <= kMax ? handle : absl::StrCat(handle.substr(0, kMax), "...");
+// "6.6 MiB", "512 KiB", "300 bytes": a budget and what holds it, for a person to compare.
+std::string ByteText(int64_t bytes) {
+  if (bytes >= (int64_t{1} << 30)) return absl::StrFormat("%.3g GiB", bytes / 1073741824.0);
+  if (bytes >= (int64_t{1} << 20)) return absl::StrFormat("%.3g MiB", bytes / 1048576.0);
+  if (bytes >= (int64_t{1} << 10)) return absl::StrFormat("%.3g KiB", bytes / 1024.0);
+  return absl::StrCat(bytes, " bytes");
 }
 
 absl::Status NotTheOwner(const std::string& handle) {
   return absl::PermissionDeniedError(
-      absl::StrCat("environment ", Shorten(handle),
+      absl::StrCat("environment ", ShortForMessage(handle),
                    " belongs to another client: only the client that made it (with its token) "
                    "may use it"));
 }
@@ -52,49 +56,87 @@ std::string SessionStore::NewHandle() {
 }
 
 absl::StatusOr<std::string> SessionStore::Add(std::string env_id, std::unique_ptr<envs::Env> env,
-                                              std::string owner) {
+                                              std::string owner, int64_t held_bytes) {
   auto session = std::make_shared<Session>(std::move(env_id), std::move(env));
   session->owner = std::move(owner);
+  session->held_bytes = held_bytes;
   return AddSession(std::move(session));
 }
 
 absl::StatusOr<std::string> SessionStore::Add(std::string env_id,
                                               std::unique_ptr<envs::VectorEnv> env,
-                                              std::string owner, bool pack_infos) {
+                                              std::string owner, bool pack_infos,
+                                              int64_t held_bytes) {
   auto session = std::make_shared<Session>(std::move(env_id), std::move(env), pack_infos);
   session->owner = std::move(owner);
+  session->held_bytes = held_bytes;
   return AddSession(std::move(session));
+}
+
+absl::Status SessionStore::CheckRoom(const std::string& owner, size_t copies,
+                                     int64_t held_bytes) const {
+  std::lock_guard lock(mu_);
+  return CheckRoomLocked(owner, copies, held_bytes);
+}
+
+absl::Status SessionStore::CheckRoomLocked(const std::string& owner, size_t copies,
+                                           int64_t held_bytes) const {
+  if (held_.copies + copies > options_.max_sessions) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the server would exceed its maximum of ", options_.max_sessions,
+        " live environments (--max_envs; a vector environment counts its copies): it holds ",
+        held_.copies, " and this Make asks for ", copies,
+        "; Close environments you no longer use"));
+  }
+  const auto owned = held_by_owner_.find(owner);
+  const Held mine = owned == held_by_owner_.end() ? Held{} : owned->second;
+  if (options_.max_sessions_per_owner > 0 &&
+      mine.copies + copies > options_.max_sessions_per_owner) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("this client would exceed its maximum of ", options_.max_sessions_per_owner,
+                     " live environments (--max_envs_per_client): it holds ", mine.copies,
+                     " and this Make asks for ", copies, "; Close environments you no longer use"));
+  }
+  if (options_.max_bytes > 0 && held_.bytes + held_bytes > options_.max_bytes) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the server's environments would exceed their budget of ", ByteText(options_.max_bytes),
+        " (--max_env_bytes): they hold ", ByteText(held_.bytes), " and this Make asks for ",
+        ByteText(held_bytes),
+        " (what its environments cost: cells, copies, transition model); Close environments "
+        "you no longer use, or make smaller ones"));
+  }
+  if (options_.max_bytes_per_owner > 0 && mine.bytes + held_bytes > options_.max_bytes_per_owner) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "this client's environments would exceed their budget of ",
+        ByteText(options_.max_bytes_per_owner), " (--max_env_bytes_per_client): they hold ",
+        ByteText(mine.bytes), " and this Make asks for ", ByteText(held_bytes),
+        " (what its environments cost: cells, copies, transition model); Close environments "
+        "you no longer use, or make smaller ones"));
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::string> SessionStore::AddSession(std::shared_ptr<Session> session) {
   std::string handle = NewHandle();
   std::lock_guard lock(mu_);
-  const size_t wanted = session->copies();
-  if (copies_ + wanted > options_.max_sessions) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "the server would exceed its maximum of ", options_.max_sessions,
-        " live environments (--max_envs; a vector environment counts its copies): it holds ",
-        copies_, " and this Make asks for ", wanted, "; Close environments you no longer use"));
-  }
-  const auto owned = copies_by_owner_.find(session->owner);
-  const size_t held = owned == copies_by_owner_.end() ? 0 : owned->second;
-  if (options_.max_sessions_per_owner > 0 && held + wanted > options_.max_sessions_per_owner) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat("this client would exceed its maximum of ", options_.max_sessions_per_owner,
-                     " live environments (--max_envs_per_client): it holds ", held,
-                     " and this Make asks for ", wanted, "; Close environments you no longer use"));
-  }
-  copies_by_owner_[session->owner] = held + wanted;
-  copies_ += wanted;
+  const size_t copies = session->copies();
+  RETURN_IF_ERROR(CheckRoomLocked(session->owner, copies, session->held_bytes));
+  Held& mine = held_by_owner_[session->owner];
+  mine.copies += copies;
+  mine.bytes += session->held_bytes;
+  held_.copies += copies;
+  held_.bytes += session->held_bytes;
   sessions_.emplace(handle, Entry{std::move(session), options_.now()});
   return handle;
 }
 
 void SessionStore::Uncount(const Session& session) {
-  copies_ -= session.copies();
-  auto owned = copies_by_owner_.find(session.owner);
-  owned->second -= session.copies();
-  if (owned->second == 0) copies_by_owner_.erase(owned);
+  held_.copies -= session.copies();
+  held_.bytes -= session.held_bytes;
+  auto owned = held_by_owner_.find(session.owner);
+  owned->second.copies -= session.copies();
+  owned->second.bytes -= session.held_bytes;
+  if (owned->second.copies == 0) held_by_owner_.erase(owned);
 }
 
 absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& handle,
@@ -110,12 +152,12 @@ absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& ha
   }
   if (auto it = closed_.find(handle); it != closed_.end()) {
     return absl::NotFoundError(
-        it->second ? absl::StrCat("environment ", Shorten(handle), " was closed after ",
+        it->second ? absl::StrCat("environment ", ShortForMessage(handle), " was closed after ",
                                   absl::FormatDuration(absl::FromChrono(options_.idle_timeout)),
                                   " without a call (--idle_timeout_seconds); Make a new one")
-                   : absl::StrCat("environment ", Shorten(handle), " is closed"));
+                   : absl::StrCat("environment ", ShortForMessage(handle), " is closed"));
   }
-  return absl::NotFoundError(absl::StrCat("no environment has handle '", Shorten(handle),
+  return absl::NotFoundError(absl::StrCat("no environment has handle '", ShortForMessage(handle),
                                           "': use a handle that Make returned"));
 }
 
@@ -127,9 +169,10 @@ absl::Status SessionStore::Remove(const std::string& handle, const std::string& 
     if (it == sessions_.end()) {
       if (closed_.contains(handle)) {
         return absl::NotFoundError(
-            absl::StrCat("environment ", Shorten(handle), " is already closed"));
+            absl::StrCat("environment ", ShortForMessage(handle), " is already closed"));
       }
-      return absl::NotFoundError(absl::StrCat("no environment has handle '", Shorten(handle),
+      return absl::NotFoundError(absl::StrCat("no environment has handle '",
+                                              ShortForMessage(handle),
                                               "': use a handle that Make returned"));
     }
     if (it->second.session->owner != caller) return NotTheOwner(handle);
@@ -179,7 +222,12 @@ size_t SessionStore::size() const {
 
 size_t SessionStore::copies() const {
   std::lock_guard lock(mu_);
-  return copies_;
+  return held_.copies;
+}
+
+int64_t SessionStore::held_bytes() const {
+  std::lock_guard lock(mu_);
+  return held_.bytes;
 }
 
 void SessionStore::ReaperLoop() {

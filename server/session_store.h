@@ -34,6 +34,9 @@ struct Session {
   size_t copies() const { return vector_env ? static_cast<size_t>(vector_env->num_envs()) : 1; }
 
   const std::string env_id;
+  // What its environments cost, in bytes (EnvSpec::held_bytes, times the copies), against
+  // --max_env_bytes.
+  int64_t held_bytes = 0;
   // The identity of the client that made it (authenticator.h); only that client may use it.
   std::string owner;
   // A vector environment's answers carry its copies' infos packed per key
@@ -55,6 +58,10 @@ class SessionStore {
     // The same limit per owner (per client identity); zero: only the total applies. Without
     // authentication every client is the same owner.
     size_t max_sessions_per_owner = 0;
+    // The bytes the live environments may cost together (Session::held_bytes), and per owner;
+    // zero: no budget of that kind.
+    int64_t max_bytes = 0;
+    int64_t max_bytes_per_owner = 0;
     // An environment that no call has touched for this long is closed. Zero: never.
     std::chrono::milliseconds idle_timeout{0};
     // The clock that marks use; tests replace it.
@@ -67,12 +74,18 @@ class SessionStore {
   SessionStore(const SessionStore&) = delete;
   SessionStore& operator=(const SessionStore&) = delete;
 
-  // Stores `env`, owned by `owner`, and returns its new handle; ResourceExhausted when the
-  // store is full. A vector environment's `pack_infos` is Session::pack_infos.
+  // Stores `env`, owned by `owner` and costing `held_bytes`, and returns its new handle;
+  // ResourceExhausted, naming the limit's flag, when the store would hold more environments
+  // or bytes than its limits allow, in total or for the owner. A vector environment's
+  // `pack_infos` is Session::pack_infos.
   absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::Env> env,
-                                  std::string owner = "");
+                                  std::string owner = "", int64_t held_bytes = 0);
   absl::StatusOr<std::string> Add(std::string env_id, std::unique_ptr<envs::VectorEnv> env,
-                                  std::string owner = "", bool pack_infos = false);
+                                  std::string owner = "", bool pack_infos = false,
+                                  int64_t held_bytes = 0);
+  // What Add would say now about `copies` environments costing `held_bytes` for `owner`, so
+  // that a Make over a limit is refused before anything is built.
+  absl::Status CheckRoom(const std::string& owner, size_t copies, int64_t held_bytes) const;
   // The session of `handle`, marked as used now; NotFound for a handle never made, closed, or
   // closed for being idle (the message says which, as far as the store remembers);
   // PermissionDenied, marking nothing, when `caller` is not its owner.
@@ -90,15 +103,24 @@ class SessionStore {
   size_t size() const;
   size_t copies() const;
   size_t max_sessions() const { return options_.max_sessions; }
+  // What the live environments cost together (Session::held_bytes).
+  int64_t held_bytes() const;
 
  private:
   struct Entry {
     std::shared_ptr<Session> session;
     Clock::time_point last_used;
   };
+  // What an owner's live environments hold.
+  struct Held {
+    size_t copies = 0;
+    int64_t bytes = 0;
+  };
 
   std::string NewHandle();
   absl::StatusOr<std::string> AddSession(std::shared_ptr<Session> session);
+  // CheckRoom's answer. Needs mu_.
+  absl::Status CheckRoomLocked(const std::string& owner, size_t copies, int64_t held_bytes) const;
   // Takes `session` out of the counts. Needs mu_.
   void Uncount(const Session& session);
   // Keeps `handle` among the recently closed ones. Needs mu_.
@@ -108,8 +130,8 @@ class SessionStore {
   const Options options_;
   mutable std::mutex mu_;
   std::unordered_map<std::string, Entry> sessions_;
-  size_t copies_ = 0;  // the sum of sessions_' copies()
-  std::unordered_map<std::string, size_t> copies_by_owner_;
+  Held held_;  // the sum over sessions_
+  std::unordered_map<std::string, Held> held_by_owner_;
   // Recently closed handles (bounded), so a late call gets "closed" rather than "unknown".
   std::deque<std::string> closed_order_;
   std::unordered_map<std::string, bool> closed_;  // handle -> closed for being idle

@@ -68,6 +68,42 @@ TEST(SessionStoreTest, EachOwnerHasItsOwnLimitWithinTheTotal) {
   EXPECT_EQ(store.size(), 3u);
 }
 
+TEST(SessionStoreTest, EnvironmentsCountWhatTheyCostAgainstTheByteBudgets) {
+  SessionStore store({.max_bytes = 1000, .max_bytes_per_owner = 600});
+  const std::string a = *store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1", 400);
+  EXPECT_EQ(store.held_bytes(), 400);
+  // The owner's budget, then the server's, each naming its flag and adding nothing.
+  absl::StatusOr<std::string> over_mine =
+      store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 1", 300);
+  EXPECT_EQ(over_mine.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(over_mine.status().message()), HasSubstr("--max_env_bytes_per_client"));
+  EXPECT_TRUE(store.CheckRoom("token 1", 1, 200).ok());
+  ASSERT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 2", 500).ok());
+  const absl::Status over_all = store.CheckRoom("token 3", 1, 200);
+  EXPECT_EQ(over_all.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(over_all.message()), HasSubstr("(--max_env_bytes)"));
+  EXPECT_EQ(store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 3", 200).status().code(),
+            absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_EQ(store.held_bytes(), 900);
+  // Closing gives the bytes back.
+  ASSERT_TRUE(store.Remove(a, "token 1").ok());
+  EXPECT_EQ(store.held_bytes(), 500);
+  EXPECT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "token 3", 500).ok());
+}
+
+TEST(SessionStoreTest, ReapingGivesTheBytesBack) {
+  auto now = std::make_shared<SessionStore::Clock::time_point>();
+  SessionStore store(
+      {.max_bytes = 100, .idle_timeout = std::chrono::hours(1), .now = [now] { return *now; }});
+  ASSERT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "", 100).ok());
+  EXPECT_FALSE(store.CheckRoom("", 1, 1).ok());
+  *now += std::chrono::hours(2);
+  EXPECT_EQ(store.CloseIdle(), 1u);
+  EXPECT_EQ(store.held_bytes(), 0);
+  EXPECT_TRUE(store.Add("Inert-v0", std::make_unique<InertEnv>(), "", 100).ok());
+}
+
 TEST(SessionStoreTest, UnknownEmptyAndClosedHandlesAreTold) {
   SessionStore store({});
   EXPECT_EQ(store.Get("").status().code(), absl::StatusCode::kInvalidArgument);
