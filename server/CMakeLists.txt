@@ -5,6 +5,7 @@ add_library(gymrpc_server_lib
   env_handlers.cc
   env_server.cc
   health_service.cc
+  request_bytes.cc
   session_call.cc
   session_store.cc
 )

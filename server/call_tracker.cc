@@ -2,6 +2,8 @@
 
 #include <thread>
 
+#include "absl/strings/str_cat.h"
+
 namespace gymrpc::server {
 
 grpc::Status CallTracker::Unavailable() {
@@ -23,12 +25,34 @@ bool CallTracker::Begin() {
 
 void CallTracker::End() { --calls_in_flight_; }
 
-bool CallTracker::StreamOpened() {
+grpc::Status CallTracker::StreamOpened(const std::string& client) {
   if (++open_streams_ > max_streams_) {
     --open_streams_;
-    return false;
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        absl::StrCat("the server has its maximum of ", max_streams_,
+                                     " Session streams open (--max_streams); end streams you no "
+                                     "longer use, or use unary calls"));
   }
-  return true;
+  std::lock_guard lock(clients_mu_);
+  int& mine = streams_by_client_[client];
+  if (max_streams_per_client_ > 0 && mine >= max_streams_per_client_) {
+    --open_streams_;
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        absl::StrCat("this client has its maximum of ", max_streams_per_client_,
+                                     " Session streams open (--max_streams_per_client); end "
+                                     "streams you no longer use, or use unary calls"));
+  }
+  ++mine;
+  return grpc::Status::OK;
+}
+
+void CallTracker::StreamClosed(const std::string& client) {
+  {
+    std::lock_guard lock(clients_mu_);
+    auto mine = streams_by_client_.find(client);
+    if (--mine->second == 0) streams_by_client_.erase(mine);
+  }
+  --open_streams_;
 }
 
 bool CallTracker::WaitForCallsInFlight(std::chrono::system_clock::time_point deadline) const {

@@ -1,7 +1,8 @@
-// CallTracker: what the server's drain needs to know about calls. gRPC's Shutdown cancels the
-// calls that arrive while it runs (clients see CANCELLED, which they cannot tell from their
-// own cancellation), so the server drains first: from StartDraining on, new calls are refused
-// with UNAVAILABLE while the calls in flight finish (EnvServer ends the idle Session streams).
+// CallTracker: what the server's drain needs to know about calls, and the open Session streams
+// against their limits. gRPC's Shutdown cancels the calls that arrive while it runs (clients
+// see CANCELLED, which they cannot tell from their own cancellation), so the server drains
+// first: from StartDraining on, new calls are refused with UNAVAILABLE while the calls in
+// flight finish (EnvServer ends the idle Session streams).
 #ifndef GYMRPC_SERVER_CALL_TRACKER_H_
 #define GYMRPC_SERVER_CALL_TRACKER_H_
 
@@ -9,6 +10,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
+#include <string>
+#include <unordered_map>
 
 namespace gymrpc::server {
 
@@ -25,15 +29,17 @@ class CallTracker {
   // Refuses new calls from now on.
   void StartDraining() { draining_ = true; }
   bool draining() const { return draining_; }
-  // At most `max_streams` Session streams open at once.
-  explicit CallTracker(int max_streams = 1024) : max_streams_(max_streams) {}
+  // At most `max_streams` Session streams open at once, and `max_streams_per_client` of one
+  // client identity (zero: only the total applies).
+  explicit CallTracker(int max_streams = 1024, int max_streams_per_client = 0)
+      : max_streams_(max_streams), max_streams_per_client_(max_streams_per_client) {}
 
-  // Counts a Session stream in; false, counting nothing, when max_streams are open. Streams
+  // Counts a Session stream of `client` in; RESOURCE_EXHAUSTED naming the flag, counting
+  // nothing, when max_streams are open, or max_streams_per_client of the client's. Streams
   // count as in flight: from the drain on, each one ends within its current request.
-  bool StreamOpened();
+  grpc::Status StreamOpened(const std::string& client);
   // Counts a stream that StreamOpened let in out (its final status sent).
-  void StreamClosed() { --open_streams_; }
-  int max_streams() const { return max_streams_; }
+  void StreamClosed(const std::string& client);
 
   // Waits until no call is in flight and no stream is open, or `deadline` passes; true when
   // none is.
@@ -44,6 +50,9 @@ class CallTracker {
   std::atomic<int> calls_in_flight_ = 0;
   std::atomic<int> open_streams_ = 0;
   const int max_streams_;
+  const int max_streams_per_client_;
+  std::mutex clients_mu_;
+  std::unordered_map<std::string, int> streams_by_client_;
 };
 
 }  // namespace gymrpc::server

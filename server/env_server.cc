@@ -4,79 +4,115 @@
 
 #include "common/status_macros.h"
 #include "glog/logging.h"
+#include "server/request_bytes.h"
 #include "wire/convert.h"
 
 namespace gymrpc::server {
 
-EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue)
+EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue,
+                              std::chrono::milliseconds stream_idle_timeout)
     : io(std::move(queue)),
       end_idle_sessions([this] {
         // Over a copy, so that the loop does not depend on when a stream leaves the set.
         const std::vector<SessionCall*> sessions(io.sessions().begin(), io.sessions().end());
         for (SessionCall* session : sessions) session->EndIfIdle(CallTracker::Unavailable());
       }),
-      stop([this] { io.Stop(); }) {}
+      stop([this] {
+        io.Stop();
+        idle_sweep.Stop();
+      }),
+      idle_sweep(io, stream_idle_timeout) {}
 
 EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, Options options)
     : handlers_(handlers),
       authenticator_(authenticator),
-      tracker_(options.max_streams),
-      options_(options) {
+      options_(options),
+      tracker_(options.max_streams, options.max_streams_per_client),
+      slow_calls_(options.slow_call_threads) {
   CHECK_GE(options_.io_threads, 1);
-  using Service = v1::EnvService::AsyncService;
-  AddEnvMethod(&Service::RequestListEnvs, &EnvHandlers::ListEnvs);
-  AddEnvMethod(&Service::RequestMake, &EnvHandlers::Make);
-  AddEnvMethod(&Service::RequestReset, &EnvHandlers::Reset);
-  AddEnvMethod(&Service::RequestStep, &EnvHandlers::Step);
-  AddEnvMethod(&Service::RequestRender, &EnvHandlers::Render);
-  AddEnvMethod(&Service::RequestClose, &EnvHandlers::Close);
-  AddEnvMethod(&Service::RequestGetTransitionModel, &EnvHandlers::GetTransitionModel);
-  AddEnvMethod(&Service::RequestVectorReset, &EnvHandlers::VectorReset);
-  AddEnvMethod(&Service::RequestVectorStep, &EnvHandlers::VectorStep);
-  AddUnaryMethod(UnaryMethod<HealthService::Request, HealthService::Response>{
+  using Service = RawEnvService;
+  using namespace v1;  // NOLINT: the request and response types, for the lines below
+  AddEnvMethod<ListEnvsRequest, ListEnvsResponse>(&Service::RequestListEnvs,
+                                                  &EnvHandlers::ListEnvs);
+  AddEnvMethod<MakeRequest, MakeResponse>(&Service::RequestMake, &EnvHandlers::Make, &slow_calls_);
+  AddEnvMethod<ResetRequest, ResetResponse>(&Service::RequestReset, &EnvHandlers::Reset);
+  AddEnvMethod<StepRequest, StepResponse>(&Service::RequestStep, &EnvHandlers::Step);
+  AddEnvMethod<RenderRequest, RenderResponse>(&Service::RequestRender, &EnvHandlers::Render);
+  AddEnvMethod<CloseRequest, CloseResponse>(&Service::RequestClose, &EnvHandlers::Close,
+                                            &slow_calls_);
+  AddEnvMethod<GetTransitionModelRequest, GetTransitionModelResponse>(
+      &Service::RequestGetTransitionModel, &EnvHandlers::GetTransitionModel, &slow_calls_);
+  AddEnvMethod<VectorResetRequest, VectorResetResponse>(&Service::RequestVectorReset,
+                                                        &EnvHandlers::VectorReset);
+  AddEnvMethod<VectorStepRequest, VectorStepResponse>(&Service::RequestVectorStep,
+                                                      &EnvHandlers::VectorStep);
+  // Raw as well, so that a probe's bad bytes are INVALID_ARGUMENT too.
+  AddUnaryMethod(UnaryMethod<grpc::ByteBuffer, grpc::ByteBuffer>{
       .await =
-          [this](grpc::ServerContext* context, HealthService::Request* request,
-                 grpc::ServerAsyncResponseWriter<HealthService::Response>* responder,
+          [this](grpc::ServerContext* context, grpc::ByteBuffer* request,
+                 grpc::ServerAsyncResponseWriter<grpc::ByteBuffer>* responder,
                  grpc::ServerCompletionQueue* queue, void* tag) {
             health_.RequestCheck(context, request, responder, queue, queue, tag);
           },
       .answer =
-          [this](const grpc::ServerContext&, const HealthService::Request& request,
-                 HealthService::Response* response) { return health_.Answer(request, response); }});
+          [this](const grpc::ServerContext&, grpc::ByteBuffer& request_bytes,
+                 grpc::ByteBuffer* response_bytes) {
+            HealthService::Request request;
+            HealthService::Response response;
+            if (absl::Status parsed =
+                    ParseRequest(request_bytes, options_.max_request_bytes, request);
+                !parsed.ok()) {
+              return wire::ToGrpcStatus(parsed);
+            }
+            const grpc::Status status = health_.Answer(request, &response);
+            if (!status.ok()) return status;
+            return wire::ToGrpcStatus(SerializeResponse(response, response_bytes));
+          }});
   await_first_calls_.push_back([this](IoQueue& io) { SessionCall::Await(io, session_services_); });
 }
 
-template <typename Service, typename Request, typename Response, typename Handle>
-void EnvServer::AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Request*,
-                                                    grpc::ServerAsyncResponseWriter<Response>*,
-                                                    grpc::CompletionQueue*,
-                                                    grpc::ServerCompletionQueue*, void*),
-                             Handle handle) {
-  AddUnaryMethod(UnaryMethod<Request, Response>{
+template <typename Request, typename Response, typename Handle>
+void EnvServer::AddEnvMethod(
+    void (RawEnvService::*await)(grpc::ServerContext*, grpc::ByteBuffer*,
+                                 grpc::ServerAsyncResponseWriter<grpc::ByteBuffer>*,
+                                 grpc::CompletionQueue*, grpc::ServerCompletionQueue*, void*),
+    Handle handle, SlowCallPool* pool) {
+  AddUnaryMethod(UnaryMethod<grpc::ByteBuffer, grpc::ByteBuffer>{
       .await =
-          [this, await](grpc::ServerContext* context, Request* request,
-                        grpc::ServerAsyncResponseWriter<Response>* responder,
+          [this, await](grpc::ServerContext* context, grpc::ByteBuffer* request,
+                        grpc::ServerAsyncResponseWriter<grpc::ByteBuffer>* responder,
                         grpc::ServerCompletionQueue* queue, void* tag) {
             (service_.*await)(context, request, responder, queue, queue, tag);
           },
       .answer =
-          [this, handle](const grpc::ServerContext& context, const Request& request,
-                         Response* response) {
+          [this, handle](const grpc::ServerContext& context, grpc::ByteBuffer& request_bytes,
+                         grpc::ByteBuffer* response_bytes) {
             if (!tracker_.Begin()) return CallTracker::Unavailable();
+            // Request and response on one arena, freed at once: a vector step's response holds
+            // a Struct of infos per copy.
+            google::protobuf::Arena arena;
+            auto* request = google::protobuf::Arena::CreateMessage<Request>(&arena);
+            auto* response = google::protobuf::Arena::CreateMessage<Response>(&arena);
             const absl::Status status = [&]() -> absl::Status {
               ASSIGN_OR_RETURN(const std::string caller, authenticator_.Identify(context));
-              return std::invoke(handle, handlers_, caller, request, response);
+              RETURN_IF_ERROR(ParseRequest(request_bytes, options_.max_request_bytes, *request));
+              RETURN_IF_ERROR(std::invoke(handle, handlers_, caller, *request, response));
+              return SerializeResponse(*response, response_bytes);
             }();
             tracker_.End();
             return wire::ToGrpcStatus(status);
-          }});
+          },
+      .pool = pool});
 }
 
 template <typename Request, typename Response>
 void EnvServer::AddUnaryMethod(UnaryMethod<Request, Response> method) {
   auto stored = std::make_shared<UnaryMethod<Request, Response>>(std::move(method));
-  await_first_calls_.push_back(
-      [stored = stored.get()](IoQueue& io) { UnaryCall<Request, Response>::Await(io, *stored); });
+  await_first_calls_.push_back([stored = stored.get()](IoQueue& io) {
+    for (int i = 0; i < UnaryCall<Request, Response>::Concurrency(*stored); ++i) {
+      UnaryCall<Request, Response>::Await(io, *stored);
+    }
+  });
   methods_.push_back(std::move(stored));
 }
 
@@ -88,19 +124,21 @@ void EnvServer::AddTo(grpc::ServerBuilder& builder) {
   builder.RegisterService(&service_);
   builder.RegisterService(&health_);
   for (int i = 0; i < options_.io_threads; ++i) {
-    io_threads_.push_back(std::make_unique<IoThread>(builder.AddCompletionQueue()));
+    io_threads_.push_back(
+        std::make_unique<IoThread>(builder.AddCompletionQueue(), options_.stream_idle_timeout));
   }
 }
 
 void EnvServer::Start(grpc::Server* server) {
   server_ = server;
   for (std::unique_ptr<IoThread>& io_thread : io_threads_) {
-    IoQueue& io = io_thread->io;
-    io_thread->thread = std::thread([this, &io] {
+    IoThread* self = io_thread.get();
+    io_thread->thread = std::thread([this, self] {
       for (const std::function<void(IoQueue&)>& await_first_call : await_first_calls_) {
-        await_first_call(io);
+        await_first_call(self->io);
       }
-      while (io.CompleteNext()) {
+      self->idle_sweep.Start();
+      while (self->io.CompleteNext()) {
       }
     });
   }

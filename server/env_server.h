@@ -10,6 +10,12 @@
 // Authenticator (UNAUTHENTICATED when it must carry a token and does not); health checks are
 // not, since probes carry no credentials.
 //
+// The EnvService methods are raw (raw_env_service.h): each request is parsed here, so that a
+// request over --max_message_bytes is RESOURCE_EXHAUSTED and bytes that are no request are
+// INVALID_ARGUMENT, each with a message, never gRPC's INTERNAL. Make, Close and
+// GetTransitionModel, which may take milliseconds, are answered on a SlowCallPool, so that
+// they never hold up an io thread's steps.
+//
 // Draining (call_tracker.h): from StartDraining() on, the health service says NOT_SERVING, new
 // calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams are ended,
 // and the calls in flight finish; only then does Shutdown stop gRPC.
@@ -31,8 +37,11 @@
 #include "server/completion_event.h"
 #include "server/env_handlers.h"
 #include "server/health_service.h"
+#include "server/idle_stream_sweep.h"
 #include "server/io_queue.h"
+#include "server/raw_env_service.h"
 #include "server/session_call.h"
+#include "server/slow_call_pool.h"
 #include "server/unary_call.h"
 
 namespace gymrpc::server {
@@ -42,8 +51,17 @@ class EnvServer {
   struct Options {
     // Threads that receive and answer calls, each with its own completion queue; >= 1.
     int io_threads = 1;
-    // Session streams open at once; a stream beyond them ends with RESOURCE_EXHAUSTED.
+    // Session streams open at once, in total and per client (zero: only the total); a stream
+    // beyond them ends with RESOURCE_EXHAUSTED.
     int max_streams = 1024;
+    int max_streams_per_client = 0;
+    // How long a Session stream may wait for its next request; zero: forever.
+    std::chrono::milliseconds stream_idle_timeout{0};
+    // The largest request answered; a larger one is RESOURCE_EXHAUSTED. The server's gRPC
+    // limit must be TransportMessageLimit of it (request_bytes.h).
+    size_t max_request_bytes = 4 << 20;
+    // Threads that answer Make, Close and GetTransitionModel; >= 1.
+    int slow_call_threads = 1;
   };
 
   // `handlers` and `authenticator` must outlive the server.
@@ -71,38 +89,46 @@ class EnvServer {
 
  private:
   struct IoThread {
-    explicit IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue);
+    IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue,
+             std::chrono::milliseconds stream_idle_timeout);
     IoQueue io;
     FunctionEvent end_idle_sessions;
     FunctionEvent stop;
+    IdleStreamSweep idle_sweep;
     grpc::Alarm drain_alarm;
     grpc::Alarm stop_alarm;
     std::thread thread;
   };
 
-  // Serves a unary method of EnvService: `await` is the AsyncService's Request method,
-  // `handle` the EnvHandlers member that answers it.
-  template <typename Service, typename Request, typename Response, typename Handle>
-  void AddEnvMethod(void (Service::*await)(grpc::ServerContext*, Request*,
-                                           grpc::ServerAsyncResponseWriter<Response>*,
-                                           grpc::CompletionQueue*, grpc::ServerCompletionQueue*,
-                                           void*),
-                    Handle handle);
+  // Serves a unary method of EnvService: `await` is the raw service's Request method, `handle`
+  // the EnvHandlers member that answers the parsed request, on `pool` when not null.
+  template <typename Request, typename Response, typename Handle>
+  void AddEnvMethod(void (RawEnvService::*await)(grpc::ServerContext*, grpc::ByteBuffer*,
+                                                 grpc::ServerAsyncResponseWriter<grpc::ByteBuffer>*,
+                                                 grpc::CompletionQueue*,
+                                                 grpc::ServerCompletionQueue*, void*),
+                    Handle handle, SlowCallPool* pool = nullptr);
   template <typename Request, typename Response>
   void AddUnaryMethod(UnaryMethod<Request, Response> method);
 
   EnvHandlers& handlers_;
   const Authenticator& authenticator_;
+  const Options options_;
   CallTracker tracker_;
-  v1::EnvService::AsyncService service_;
+  RawEnvService service_;
   HealthService health_;
-  const SessionServices session_services_{service_, handlers_, authenticator_, tracker_};
+  SlowCallPool slow_calls_;
+  const SessionServices session_services_{service_,
+                                          handlers_,
+                                          authenticator_,
+                                          tracker_,
+                                          options_.max_request_bytes,
+                                          options_.stream_idle_timeout};
   // The methods' descriptions, which their calls point to, and what awaits each one's first call
   // on a queue.
   std::vector<std::shared_ptr<void>> methods_;
   std::vector<std::function<void(IoQueue&)>> await_first_calls_;
   std::vector<std::unique_ptr<IoThread>> io_threads_;
-  const Options options_;
   grpc::Server* server_ = nullptr;
 };
 

@@ -2,11 +2,12 @@
 // Kubernetes probes and Docker's HEALTHCHECK. SERVING for the server ("") and for
 // gymrpc.v1.EnvService until the drain starts, NOT_SERVING from then on.
 //
-// Check runs on the server's completion queues like every gymrpc call. gRPC's default health
-// service would bring a polling thread of its own, which takes the gymrpc calls' socket events
-// off the io threads and costs every step a hand-over between threads (about 20 us on the
-// 2-core machine). Watch, a long-lived stream that few clients open, blocks one of gRPC's sync
-// threads.
+// Check runs on the server's completion queues like every gymrpc call, raw like them (its
+// request parsed by EnvServer, request_bytes.h). gRPC's default health service would bring a
+// polling thread of its own, which takes the gymrpc calls' socket events off the io threads and
+// costs every step a hand-over between threads (about 20 us on the 2-core machine). Watch, a
+// long-lived stream that few clients open, blocks one of gRPC's sync threads, and gRPC parses
+// its request (bytes it cannot parse get its INTERNAL).
 #ifndef GYMRPC_SERVER_HEALTH_SERVICE_H_
 #define GYMRPC_SERVER_HEALTH_SERVICE_H_
 
@@ -20,7 +21,7 @@
 namespace gymrpc::server {
 
 class HealthService final
-    : public grpc::health::v1::Health::WithAsyncMethod_Check<grpc::health::v1::Health::Service> {
+    : public grpc::health::v1::Health::WithRawMethod_Check<grpc::health::v1::Health::Service> {
  public:
   using Request = grpc::health::v1::HealthCheckRequest;
   using Response = grpc::health::v1::HealthCheckResponse;

@@ -1,10 +1,13 @@
 // IoQueue: one of the server's completion queues and what its io thread keeps about the calls
-// on it. Everything here is touched by that thread only, so it needs no lock.
+// on it. Everything here is touched by that thread only, so it needs no lock, except the count
+// of calls and the stopping flag: a call answered on the SlowCallPool awaits its method's next
+// call from that pool's thread.
 #ifndef GYMRPC_SERVER_IO_QUEUE_H_
 #define GYMRPC_SERVER_IO_QUEUE_H_
 
 #include <grpcpp/grpcpp.h>
 
+#include <atomic>
 #include <memory>
 #include <unordered_set>
 
@@ -49,8 +52,11 @@ class IoQueue {
 
  private:
   std::unique_ptr<grpc::ServerCompletionQueue> queue_;
-  int live_calls_ = 0;
-  bool stopping_ = false;
+  // A call begins only while another call of the queue is live (the one it follows) or before
+  // the io thread starts, so the count never drops to zero between a stopping() check and the
+  // CallBegins after it.
+  std::atomic<int> live_calls_ = 0;
+  std::atomic<bool> stopping_ = false;
   std::unordered_set<SessionCall*> sessions_;
 };
 

@@ -27,6 +27,7 @@
 #include "server/authenticator.h"
 #include "server/env_handlers.h"
 #include "server/env_server.h"
+#include "server/request_bytes.h"
 #include "server/session_store.h"
 
 DEFINE_string(host, "127.0.0.1",
@@ -46,8 +47,26 @@ DEFINE_int32(max_streams, 1024,
              "Maximum number of Session streams open at once; a stream beyond them ends with "
              "RESOURCE_EXHAUSTED.");
 DEFINE_int32(max_message_bytes, 4 << 20,
-             "Largest request message the server reads; a larger one is refused with "
-             "RESOURCE_EXHAUSTED.");
+             "Largest request message the server answers; a larger one is refused with "
+             "RESOURCE_EXHAUSTED (inside the stream, for a Session request of up to twice the "
+             "limit; gRPC ends the call of a larger one before reading it).");
+// What one client may cost the server: bytes, streams, time (docs/security.md).
+DEFINE_int64(max_env_bytes, int64_t{1} << 30,
+             "Bytes the live environments may hold together, each charged what it declares it "
+             "costs (a GridWorld-v0 its cells and transition model, a vector environment every "
+             "copy; 256 KiB by default); Make beyond it fails. 0: no byte budget.");
+DEFINE_int64(max_env_bytes_per_client, 0,
+             "Bytes the live environments of one client identity may hold, counted like "
+             "--max_env_bytes; 0: only --max_env_bytes applies.");
+DEFINE_int32(max_streams_per_client, 0,
+             "Maximum number of Session streams one client identity may have open; 0: only "
+             "--max_streams applies. Without tokens every client is the same one.");
+DEFINE_int32(stream_idle_timeout_seconds, 600,
+             "End a Session stream that has sent no request for this many seconds (with "
+             "DEADLINE_EXCEEDED); 0 never does.");
+DEFINE_int32(slow_call_threads, 1,
+             "Threads that answer Make, Close and GetTransitionModel, which may take "
+             "milliseconds, so that they never hold up the io threads' steps.");
 DEFINE_int32(vector_threads, 0,
              "Threads that step the copies of vector environments, the calling gRPC thread "
              "included, shared by all of them; 0 means one per core.");
@@ -130,6 +149,11 @@ bool ValidFlags() {
   check(FLAGS_max_vector_copies > 0, "--max_vector_copies must be positive");
   check(FLAGS_max_streams >= 0, "--max_streams must be >= 0");
   check(FLAGS_max_message_bytes > 0, "--max_message_bytes must be positive");
+  check(FLAGS_max_env_bytes >= 0, "--max_env_bytes must be >= 0");
+  check(FLAGS_max_env_bytes_per_client >= 0, "--max_env_bytes_per_client must be >= 0");
+  check(FLAGS_max_streams_per_client >= 0, "--max_streams_per_client must be >= 0");
+  check(FLAGS_stream_idle_timeout_seconds >= 0, "--stream_idle_timeout_seconds must be >= 0");
+  check(FLAGS_slow_call_threads >= 1, "--slow_call_threads must be >= 1");
   check(FLAGS_tls_cert_file.empty() == FLAGS_tls_key_file.empty(),
         "--tls_cert_file and --tls_key_file go together");
   check(FLAGS_tls_client_ca_file.empty() || !FLAGS_tls_cert_file.empty(),
@@ -174,6 +198,8 @@ int main(int argc, char** argv) {
   gymrpc::server::SessionStore sessions(
       {.max_sessions = static_cast<size_t>(FLAGS_max_envs),
        .max_sessions_per_owner = static_cast<size_t>(FLAGS_max_envs_per_client),
+       .max_bytes = FLAGS_max_env_bytes,
+       .max_bytes_per_owner = FLAGS_max_env_bytes_per_client,
        .idle_timeout = std::chrono::seconds(FLAGS_idle_timeout_seconds)});
   const int vector_threads =
       FLAGS_vector_threads > 0
@@ -192,18 +218,30 @@ int main(int argc, char** argv) {
     authenticator = *std::move(from_file);
   }
   gymrpc::server::EnvServer env_server(
-      handlers, authenticator, {.io_threads = FLAGS_io_threads, .max_streams = FLAGS_max_streams});
+      handlers, authenticator,
+      {.io_threads = FLAGS_io_threads,
+       .max_streams = FLAGS_max_streams,
+       .max_streams_per_client = FLAGS_max_streams_per_client,
+       .stream_idle_timeout = std::chrono::seconds(FLAGS_stream_idle_timeout_seconds),
+       .max_request_bytes = static_cast<size_t>(FLAGS_max_message_bytes),
+       .slow_call_threads = FLAGS_slow_call_threads});
 
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   // gRPC shares ports between processes by default (SO_REUSEPORT): a second server on a busy
   // port would start and steal half the connections instead of failing.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  // Without BDP probing, each stream's HTTP/2 receive window stays at its initial size
+  // instead of growing to megabytes: a Session client that writes requests and never reads
+  // the answers made the server buffer 40 MB of its requests per stream before its writes
+  // stalled, and about 1 MB with it off. Requests are small; a large one takes a few more
+  // window updates.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_BDP_PROBE, 0);
   int port = 0;
   const std::shared_ptr<grpc::ServerCredentials> credentials = ServerCredentials();
   if (credentials == nullptr) return EXIT_FAILURE;
   builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), credentials, &port);
-  builder.SetMaxReceiveMessageSize(FLAGS_max_message_bytes);
+  builder.SetMaxReceiveMessageSize(gymrpc::server::TransportMessageLimit(FLAGS_max_message_bytes));
   env_server.AddTo(builder);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {

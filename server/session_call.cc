@@ -1,6 +1,8 @@
 #include "server/session_call.h"
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
+#include "server/request_bytes.h"
 #include "wire/convert.h"
 
 namespace gymrpc::server {
@@ -18,7 +20,7 @@ SessionCall::SessionCall(IoQueue& io, const SessionServices& services)
 SessionCall::~SessionCall() {
   if (live_) {
     io_.sessions().erase(this);
-    services_.tracker.StreamClosed();
+    services_.tracker.StreamClosed(caller_);
   }
   io_.CallEnds();
 }
@@ -36,12 +38,8 @@ void SessionCall::OnStarted(bool ok) {
   absl::StatusOr<std::string> caller = services_.authenticator.Identify(context_);
   if (!caller.ok()) return Finish(wire::ToGrpcStatus(caller.status()));
   caller_ = *std::move(caller);
-  if (!services_.tracker.StreamOpened()) {
-    return Finish(grpc::Status(
-        grpc::StatusCode::RESOURCE_EXHAUSTED,
-        absl::StrCat("the server has its maximum of ", services_.tracker.max_streams(),
-                     " Session streams open (--max_streams); end streams you no longer use, or "
-                     "use unary calls")));
+  if (grpc::Status opened = services_.tracker.StreamOpened(caller_); !opened.ok()) {
+    return Finish(opened);
   }
   live_ = true;
   io_.sessions().insert(this);
@@ -52,9 +50,22 @@ void SessionCall::EndIfIdle(const grpc::Status& status) {
   if (!writing_) Finish(status);
 }
 
+void SessionCall::EndIfIdleSince(Clock::time_point now) {
+  if (services_.idle_timeout.count() <= 0 || !reading_ ||
+      now - read_started_ <= services_.idle_timeout) {
+    return;
+  }
+  Finish(grpc::Status(
+      grpc::StatusCode::DEADLINE_EXCEEDED,
+      absl::StrCat("this Session stream sent no request for ",
+                   absl::FormatDuration(absl::FromChrono(services_.idle_timeout)),
+                   " (--stream_idle_timeout_seconds) and was ended; open a new one to go on")));
+}
+
 void SessionCall::StartRead() {
   reading_ = true;
-  stream_.Read(&request_, read_.tag());
+  read_started_ = Clock::now();
+  stream_.Read(&request_bytes_, read_.tag());
 }
 
 void SessionCall::OnRead(bool ok) {
@@ -63,19 +74,31 @@ void SessionCall::OnRead(bool ok) {
   // The client closed its side (or the call is gone): the session is over.
   if (!ok) return Finish(grpc::Status::OK);
   if (!services_.tracker.Begin()) return Finish(CallTracker::Unavailable());
-  response_.Clear();
-  const absl::Status status =
-      services_.handlers.SessionRequest(caller_, request_, &handle_, &response_);
-  if (!status.ok()) {
+  if (grpc::Status status = Answer(); !status.ok()) {
     services_.tracker.End();
-    return Finish(wire::ToGrpcStatus(status));
+    return Finish(status);
   }
   writing_ = true;
-  stream_.Write(response_, written_.tag());
+  stream_.Write(response_bytes_, written_.tag());
+}
+
+grpc::Status SessionCall::Answer() {
+  response_.Clear();
+  absl::Status status = ParseRequest(request_bytes_, services_.max_request_bytes, request_);
+  request_bytes_.Clear();
+  if (status.ok()) {
+    status = services_.handlers.SessionRequest(caller_, request_, &handle_, &response_);
+    if (!status.ok()) return wire::ToGrpcStatus(status);
+  } else {
+    // A request too large or unreadable is refused as any other: inside the stream.
+    wire::StatusToProto(status, response_.mutable_error());
+  }
+  return wire::ToGrpcStatus(SerializeResponse(response_, &response_bytes_));
 }
 
 void SessionCall::OnWritten(bool ok) {
   writing_ = false;
+  response_bytes_.Clear();
   services_.tracker.End();
   if (finish_started_) return DeleteIfDone();
   if (!ok) return Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream broke"));

@@ -40,6 +40,8 @@ gymrpc_add_test(NAME server_errors_test SOURCES server_errors_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME server_lifecycle_test SOURCES server_lifecycle_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
+gymrpc_add_test(NAME server_fairness_test SOURCES server_fairness_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
 
 target_link_libraries(server_lifecycle_test PRIVATE grpc_service_protos)
 gymrpc_add_test(NAME multi_server_vector_env_test SOURCES multi_server_vector_env_test.cc

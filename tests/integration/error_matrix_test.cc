@@ -1,8 +1,11 @@
 // The error matrix: for every RPC, each way its request can be wrong, sent as a raw message the
-// client library would never build, gets the code of the error table (README, "The RPCs") and
-// a message naming the problem. After every refused call a bystander client's episode goes on
-// exactly as an untouched one does, so no mistake reaches another client's environment.
+// client library would never build (or as raw bytes that are no message at all), gets the code
+// of the error table (docs/server.md, "Errors") and a message naming the problem, never
+// INTERNAL or UNKNOWN, and never longer than kMaxMessageBytes however much the client sent.
+// After every refused call a bystander client's episode goes on exactly as an untouched one
+// does, so no mistake reaches another client's environment.
 #include <gmock/gmock.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client_cpp/remote_env.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
 #include "tests/integration/server_process.h"
@@ -23,13 +27,17 @@ namespace {
 using ::testing::HasSubstr;
 using Stub = v1::EnvService::Stub;
 
-// Handles the cases work on, made fresh for each case.
+// The longest status message any case may get: a client's default limit on metadata is 8 KiB.
+constexpr size_t kMaxMessageBytes = 1024;
+
+// Handles the cases work on, made fresh for each case, and the channel for raw bytes.
 struct Handles {
   std::string taxi;         // Taxi-v3, reset, rendering ansi
   std::string fresh_taxi;   // Taxi-v3, never reset
   std::string pendulum;     // Pendulum-v1, reset (Box actions)
   std::string cart_pole;    // CartPole-v1, reset, no transition model
   std::string vector_taxi;  // 2 copies of Taxi-v3, reset
+  std::shared_ptr<grpc::Channel> channel;
 };
 
 struct Case {
@@ -61,6 +69,52 @@ v1::Tensor Float32s(std::vector<float> values, std::vector<int64_t> shape) {
   for (float v : values) tensor.add_float32_values(v);
   for (int64_t d : shape) tensor.add_shape(d);
   return tensor;
+}
+
+// `bytes` sent as the request of `method` ("Make" of EnvService, or a full path), whatever they
+// are.
+grpc::Status RawCall(const Handles& h, const std::string& method, const std::string& bytes) {
+  grpc::GenericStub stub(h.channel);
+  grpc::ClientContext context;
+  grpc::Slice slice(bytes);
+  const grpc::ByteBuffer request(&slice, 1);
+  grpc::ByteBuffer response;
+  grpc::CompletionQueue queue;
+  grpc::Status status;
+  const std::string path =
+      method.front() == '/' ? method : absl::StrCat("/gymrpc.v1.EnvService/", method);
+  std::unique_ptr<grpc::GenericClientAsyncResponseReader> call =
+      stub.PrepareUnaryCall(&context, path, request, &queue);
+  call->StartCall();
+  call->Finish(&response, &status, nullptr);
+  void* tag = nullptr;
+  bool ok = false;
+  queue.Next(&tag, &ok);
+  return status;
+}
+
+// A MakeRequest of Taxi-v3 whose kwargs nest `levels` structs, {"k": {"k": ... 1}}.
+v1::MakeRequest NestedKwargs(int levels) {
+  v1::MakeRequest request;
+  request.set_env_id("Taxi-v3");
+  google::protobuf::Struct* level = request.mutable_kwargs();
+  for (int i = 1; i < levels; ++i) {
+    level = (*level->mutable_fields())["k"].mutable_struct_value();
+  }
+  (*level->mutable_fields())["k"].set_number_value(1);
+  return request;
+}
+
+// A 100x100 map with its start and goal in opposite corners.
+google::protobuf::ListValue BigMap(int rows, int cols) {
+  google::protobuf::ListValue map;
+  for (int r = 0; r < rows; ++r) {
+    std::string row(static_cast<size_t>(cols), '.');
+    if (r == 0) row.front() = 'S';
+    if (r == rows - 1) row.back() = 'G';
+    map.add_values()->set_string_value(row);
+  }
+  return map;
 }
 
 grpc::Status Make(Stub& stub, const std::function<void(v1::MakeRequest&)>& fill) {
@@ -128,6 +182,106 @@ std::vector<Case> Cases() {
          return Make(s, [](auto& r) { r.set_autoreset_mode(v1::AUTORESET_MODE_SAME_STEP); });
        },
        kInvalid, "autoreset_mode"},
+      // What a client sends is echoed shortened, so the error itself reaches it.
+      {"Make: a 10 KB id",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) { r.set_env_id(std::string(10000, 'X')); });
+       },
+       kNotFound, "... (10000 bytes)' is not registered"},
+      {"Make: a 10 KB kwarg name",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) {
+           (*r.mutable_kwargs()->mutable_fields())[std::string(10000, 'k')].set_number_value(1);
+         });
+       },
+       kInvalid, "unknown kwarg"},
+      {"Make: a 1 MB string value",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) {
+           r.set_env_id("GridWorld-v0");
+           (*r.mutable_kwargs()->mutable_fields())["preset"].set_string_value(
+               std::string(1 << 20, 'p'));
+         });
+       },
+       kInvalid, "'preset' must be one of"},
+      {"Make: a 1 MB struct where a bool goes",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) {
+           google::protobuf::Struct* value =
+               (*r.mutable_kwargs()->mutable_fields())["is_rainy"].mutable_struct_value();
+           for (int i = 0; i < 20000; ++i) {
+             (*value->mutable_fields())[absl::StrCat("key", i)].set_string_value("value");
+           }
+         });
+       },
+       kInvalid, "'is_rainy' must be a bool"},
+      {"Make: a huge render mode",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) { r.set_render_mode(std::string(10000, 'm')); });
+       },
+       kInvalid, "render_mode"},
+      // Limits published in the spec (KwargSpec.max_items, max_string_bytes).
+      {"Make: a map of 101 rows",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) {
+           r.set_env_id("GridWorld-v0");
+           *(*r.mutable_kwargs()->mutable_fields())["map"].mutable_list_value() = BigMap(101, 10);
+         });
+       },
+       kInvalid, "'map' may have at most 100 values, got 101"},
+      {"Make: a map of 101 columns",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](auto& r) {
+           r.set_env_id("GridWorld-v0");
+           *(*r.mutable_kwargs()->mutable_fields())["map"].mutable_list_value() = BigMap(10, 101);
+         });
+       },
+       kInvalid, "'map' may have strings of at most 100 bytes"},
+      // Bytes that are no request: parsed by the server, INVALID_ARGUMENT, not INTERNAL.
+      {"Make: kwargs nested 40 deep",
+       [](Stub& s, const Handles&) { return Call(&Stub::Make, s, NestedKwargs(40)); }, kInvalid,
+       "kwargs nests messages deeper than 100 levels"},
+      {"Make: kwargs nested 33 deep (parsed, then refused as kwargs)",
+       [](Stub& s, const Handles&) { return Call(&Stub::Make, s, NestedKwargs(33)); }, kInvalid,
+       "unknown kwarg 'k'"},
+      {"Make: an id that is not UTF-8",
+       [](Stub&, const Handles& h) { return RawCall(h, "Make", "\x0a\x04Tax\xff"); }, kInvalid,
+       "env_id holds a string that is not valid UTF-8"},
+      {"Make: a kwarg name that is not UTF-8",
+       [](Stub&, const Handles& h) {
+         v1::MakeRequest request;
+         request.set_env_id("Taxi-v3");
+         (*request.mutable_kwargs()->mutable_fields())["KEY"].set_bool_value(true);
+         std::string bytes = request.SerializeAsString();
+         bytes.replace(bytes.find("KEY"), 3, "K\xe2\x28");
+         return RawCall(h, "Make", bytes);
+       },
+       kInvalid, "kwargs holds a string that is not valid UTF-8"},
+      {"Make: malformed bytes",
+       [](Stub&, const Handles& h) { return RawCall(h, "Make", "\xff\xff\xff\xff"); }, kInvalid,
+       "malformed bytes at offset 0"},
+      {"Health Check: malformed bytes",
+       [](Stub&, const Handles& h) {
+         return RawCall(h, "/grpc.health.v1.Health/Check", "\x0a\x09short");
+       },
+       kInvalid, "not a valid grpc.health.v1.HealthCheckRequest"},
+      {"Step: a truncated request",
+       [](Stub&, const Handles& h) {
+         v1::StepRequest request;
+         request.set_handle(h.taxi);
+         *request.mutable_action() = Int64s({1}, {});
+         const std::string bytes = request.SerializeAsString();
+         return RawCall(h, "Step", bytes.substr(0, bytes.size() - 1));
+       },
+       kInvalid, "malformed bytes"},
+      {"Reset: options nested 40 deep",
+       [](Stub& s, const Handles& h) {
+         v1::ResetRequest r;
+         r.set_handle(h.taxi);
+         *r.mutable_options() = NestedKwargs(40).kwargs();
+         return Call(&Stub::Reset, s, r);
+       },
+       kInvalid, "options nests messages deeper"},
       // Reset.
       {"Reset: no handle",
        [](Stub& s, const Handles&) { return Call(&Stub::Reset, s, v1::ResetRequest()); }, kInvalid,
@@ -187,6 +341,18 @@ std::vector<Case> Cases() {
       {"Step: infinity",
        [inf](Stub& s, const Handles& h) { return Step(s, h.pendulum, Float32s({inf}, {1})); },
        kInvalid, "inf"},
+      {"Step: just outside the Box, shown exactly",
+       [](Stub& s, const Handles& h) {
+         v1::Tensor action;
+         action.set_dtype(v1::DTYPE_FLOAT64);
+         action.add_shape(1);
+         action.add_float64_values(2.000000001);
+         return Step(s, h.pendulum, action);
+       },
+       kInvalid, "action[0] = 2.000000001 is outside"},
+      {"Step: a 1 MB handle",
+       [](Stub& s, const Handles&) { return Step(s, std::string(1 << 20, 'h'), Int64s({1}, {})); },
+       kNotFound, "(1048576 bytes)"},
       {"Step: before reset",
        [](Stub& s, const Handles& h) { return Step(s, h.fresh_taxi, Int64s({1}, {})); },
        kPrecondition, "before Reset"},
@@ -201,7 +367,7 @@ std::vector<Case> Cases() {
          huge.set_uint8_values(std::string(5 << 20, 'x'));
          return Step(s, h.taxi, huge);
        },
-       kExhausted, ""},
+       kExhausted, "(--max_message_bytes)"},
       // Render, Close, GetTransitionModel.
       {"Render: no render mode",
        [](Stub& s, const Handles& h) {
@@ -242,6 +408,14 @@ std::vector<Case> Cases() {
          return Call(&Stub::VectorReset, s, r);
        },
        kPrecondition, "vector"},
+      {"VectorReset: a seed that wraps for copy 1",
+       [](Stub& s, const Handles& h) {
+         v1::VectorResetRequest r;
+         r.set_handle(h.vector_taxi);
+         r.set_seed(std::numeric_limits<uint64_t>::max());
+         return Call(&Stub::VectorReset, s, r);
+       },
+       kInvalid, "at most 2^64 - 2"},
       {"VectorReset: a mask of the wrong length",
        [](Stub& s, const Handles& h) {
          v1::VectorResetRequest r;
@@ -333,9 +507,11 @@ TEST_F(ErrorMatrixTest, EveryBadRequestGetsItsCodeAndTouchesNoOtherClient) {
       reset.set_handle(made.handle());
       ASSERT_TRUE(Call(&Stub::VectorReset, *stub, reset).ok());
     }
+    handles.channel = channel_;
     const grpc::Status status = c.call(*stub, handles);
-    EXPECT_EQ(status.error_code(), c.code) << status.error_message();
+    EXPECT_EQ(status.error_code(), c.code) << status.error_message().substr(0, 2000);
     EXPECT_THAT(status.error_message(), HasSubstr(c.words));
+    EXPECT_LE(status.error_message().size(), kMaxMessageBytes);
     // The bystander steps on as its twin does.
     const int64_t action = static_cast<int64_t>(i % 4);
     absl::StatusOr<StepResult> mine = bystander->Step(action);

@@ -185,6 +185,19 @@ TEST_F(ServerErrorsTest, BadResetOptionsAreInvalidArguments) {
               "before Reset");
 }
 
+// The contract's rule for null: a kwarg given as null takes its default, as Python's None
+// does; a reset option given as null is refused, as Gymnasium's float(None) refuses it.
+TEST_F(ServerErrorsTest, ANullKwargTakesItsDefaultAndANullOptionIsRefused) {
+  absl::StatusOr<std::unique_ptr<RemoteEnv>> nulls = RemoteEnv::Make(
+      channel_, "GridWorld-v0", {{"preset", Value()}, {"map", Value()}, {"slip", Value()}});
+  ASSERT_TRUE(nulls.ok()) << nulls.status();
+  EXPECT_EQ((*nulls)->observation_space(), Space::Discrete(12));  // the 3x4 preset
+  absl::StatusOr<std::unique_ptr<RemoteEnv>> cart_pole = RemoteEnv::Make(channel_, "CartPole-v1");
+  ASSERT_TRUE(cart_pole.ok()) << cart_pole.status();
+  ExpectError((*cart_pole)->Reset(0, {{"low", Value()}}).status(),
+              absl::StatusCode::kInvalidArgument, "reset option 'low' must be a double, got null");
+}
+
 TEST_F(ServerErrorsTest, LimitsAreResourceExhausted) {
   std::vector<std::unique_ptr<RemoteEnv>> envs;
   for (int i = 0; i < 4; ++i) envs.push_back(MakeTaxi());
@@ -193,13 +206,15 @@ TEST_F(ServerErrorsTest, LimitsAreResourceExhausted) {
   ASSERT_TRUE(envs.back()->Close().ok());
   EXPECT_TRUE(RemoteEnv::Make(channel_, "Taxi-v3").ok());
 
-  // A message over gRPC's default 4 MiB receive limit.
+  // A message over the server's --max_message_bytes, 4 MiB by default.
   v1::StepRequest request;
   request.set_handle(envs.front()->handle());
   request.mutable_action()->set_dtype(v1::DTYPE_UINT8);
   request.mutable_action()->add_shape(5 << 20);
   request.mutable_action()->set_uint8_values(std::string(5 << 20, 'x'));
-  EXPECT_EQ(RawStep(request).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  const grpc::Status too_large = RawStep(request);
+  EXPECT_EQ(too_large.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(too_large.error_message(), HasSubstr("(--max_message_bytes)"));
 }
 
 TEST_F(ServerErrorsTest, OneClientsMistakesLeaveAnotherClientsEpisodeIntact) {

@@ -1,5 +1,6 @@
 // The Session stream against the real server: the same answers as the unary calls, refused
-// requests answered inside the stream (which goes on), and the binding to one handle.
+// requests answered inside the stream (which goes on, whatever the client sent), and the
+// binding to one handle, which a first request naming no live environment cannot make.
 #include "client_cpp/session_stream.h"
 
 #include <gmock/gmock.h>
@@ -117,13 +118,28 @@ TEST_F(SessionStreamTest, AStreamIsBoundToTheHandleOfItsFirstRequest) {
     EXPECT_TRUE(stream.broken());
   }
   {
-    // A closed handle is NOT_FOUND, request by request.
+    // A handle another client sends cannot be answered with more than the client's own
+    // limit on a message allows: it is echoed shortened, and the stream goes on.
     SessionStream stream(*stub);
-    ASSERT_TRUE(second->Close().ok());
-    EXPECT_EQ(stream.Call(StepRequest(second->handle(), 0), &response, kTimeout).code(),
-              absl::StatusCode::kNotFound);
-    EXPECT_EQ(stream.Call(StepRequest("", 0), &response, kTimeout).code(),
-              absl::StatusCode::kNotFound);
+    ASSERT_TRUE(stream.Call(StepRequest(first->handle(), 0), &response, kTimeout).ok());
+    absl::Status huge = stream.Call(StepRequest(std::string(3 << 20, 'h'), 0), &response, kTimeout);
+    EXPECT_EQ(huge.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_LT(huge.message().size(), 1024u);
+    EXPECT_THAT(huge.message(), HasSubstr("(3145728 bytes)"));
+    EXPECT_TRUE(stream.Call(StepRequest("", 0), &response, kTimeout).ok());
+  }
+  for (const bool closed : {true, false}) {
+    // A first request naming a closed handle, or one never made, cannot bind the stream, which
+    // would refuse every request after it: the stream ends NOT_FOUND.
+    SCOPED_TRACE(closed ? "closed" : "never made");
+    SessionStream stream(*stub);
+    if (closed) {
+      ASSERT_TRUE(second->Close().ok());
+    }
+    const std::string handle = closed ? second->handle() : "0123456789abcdef0123456789abcdef";
+    absl::Status unknown = stream.Call(StepRequest(handle, 0), &response, kTimeout);
+    EXPECT_EQ(unknown.code(), absl::StatusCode::kNotFound) << unknown;
+    EXPECT_TRUE(stream.broken());
   }
 }
 
