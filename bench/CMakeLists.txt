@@ -66,6 +66,13 @@ target_link_libraries(server_memory_bench PRIVATE gymrpc_bench_support gymrpc_be
                                                   gymrpc_client gflags)
 gymrpc_set_warnings(server_memory_bench)
 
+# One client's steps with and without another's expensive calls beside them.
+add_executable(fairness_bench fairness_bench.cc noisy_neighbour.cc noisy_neighbour_figure.cc
+                              remote_step_probe.cc)
+target_link_libraries(fairness_bench PRIVATE gymrpc_bench_support gymrpc_bench_server
+                                             gymrpc_client gflags)
+gymrpc_set_warnings(fairness_bench)
+
 # The in-process side trains on tests/unit/test_envs.h's adapter of envs::Env.
 add_executable(training_throughput_bench training_throughput_bench.cc training_figures.cc)
 target_link_libraries(training_throughput_bench PRIVATE gymrpc_bench_support
@@ -100,6 +107,9 @@ if(GYMRPC_SYSTEM_PYTHON)
                    --expect=server_memory/make_close_leak/CartPole-v1
                    $<TARGET_FILE:server_memory_bench> --envs=20 --bullet_envs=2 --cycles=40
                    --first_cycles=10)
+  add_test(NAME bench.fairness_smoke
+           COMMAND ${smoke} --expect=noisy_neighbour_step/CartPole-v1
+                   $<TARGET_FILE:fairness_bench> --samples=200 --warmup=20 --block=50)
   add_test(NAME bench.training_throughput_smoke
            COMMAND ${smoke} --expect=training_throughput/dqn_CartPole-v1
                    --expect=training_throughput/dqn_CartPole-v1_x4
@@ -110,7 +120,7 @@ if(GYMRPC_SYSTEM_PYTHON)
                    $<TARGET_FILE:training_speed_bench> --seeds=1 --dqn_num_envs=2
                    --dqn_max_steps=1500 --dqn_eval_every=500 --dqn_eval_episodes=1
                    --ddpg_steps=300)
-  set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke
+  set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke bench.fairness_smoke
                        bench.training_throughput_smoke bench.training_speed_smoke
                        PROPERTIES LABELS bench TIMEOUT 60)
 endif()
