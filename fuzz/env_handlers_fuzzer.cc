@@ -1,7 +1,8 @@
 // The libFuzzer target: arbitrary bytes, read as a script of requests (request_script.h),
-// through the same EnvHandlers the gRPC service calls. A finding is a crash, a sanitizer report,
-// or a request answered INTERNAL or UNKNOWN: those codes mean a bug in gymrpc, never a bad
-// request. Each input starts from an empty store, so any finding reproduces from its input
+// parsed as the server parses them (wire/parse_message.h) and answered by the same EnvHandlers
+// the gRPC service calls. A finding is a crash, a sanitizer report, or a request answered
+// INTERNAL or UNKNOWN, by the parse or the handler: those codes mean a bug in gymrpc, never a
+// bad request. Each input starts from an empty store, so any finding reproduces from its input
 // alone. scripts/fuzz builds and runs it.
 #include <cstdint>
 #include <cstdio>
@@ -19,12 +20,15 @@
 #include "gymrpc/v1/env_service.pb.h"
 #include "server/env_handlers.h"
 #include "server/session_store.h"
+#include "wire/parse_message.h"
 
 namespace gymrpc::fuzz {
 namespace {
 
-// Small limits keep each input fast, and let scripts reach the limits' refusals.
+// Small limits keep each input fast, and let scripts reach the limits' refusals: two 100x100
+// GridWorlds with slip (6.7 MB each) fit in the byte budget, a third does not.
 constexpr size_t kMaxEnvs = 8;
+constexpr int64_t kMaxEnvBytes = 16 << 20;
 constexpr int kMaxVectorCopies = 4;
 constexpr int kMaxRequestsPerInput = 32;
 
@@ -40,7 +44,10 @@ const envs::Registry& TheRegistry() {
 class ScriptRunner {
  public:
   ScriptRunner()
-      : sessions_({.max_sessions = kMaxEnvs, .max_sessions_per_owner = kMaxEnvs / 2}),
+      : sessions_({.max_sessions = kMaxEnvs,
+                   .max_sessions_per_owner = kMaxEnvs / 2,
+                   .max_bytes = kMaxEnvBytes,
+                   .max_bytes_per_owner = kMaxEnvBytes / 2 + (4 << 20)}),
         handlers_(TheRegistry(), sessions_, /*pool=*/nullptr, kMaxVectorCopies) {}
 
   void Run(const Record& record) {
@@ -126,8 +133,10 @@ class ScriptRunner {
   template <typename Request, typename Response, typename Handler>
   void Call(const Record& record, Handler handler) {
     Request request;
-    if (!request.ParseFromArray(record.message.data(), static_cast<int>(record.message.size()))) {
-      return;  // Bytes gRPC would refuse before any handler sees them.
+    const absl::string_view bytes(record.message.data(), record.message.size());
+    if (absl::Status parsed = wire::ParseMessage(bytes, request); !parsed.ok()) {
+      Check(parsed, request);  // Bytes the server refuses before any handler sees them.
+      return;
     }
     if constexpr (requires { request.set_handle(std::string()); }) {
       if (std::optional<std::string> handle = PickedHandle(record.target)) {
