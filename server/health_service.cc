@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
+#include "common/message_text.h"
 
 namespace gymrpc::server {
 namespace {
@@ -20,9 +21,10 @@ HealthService::Response::ServingStatus HealthService::StatusOf(const std::string
 
 grpc::Status HealthService::Answer(const Request& request, Response* response) const {
   if (!Offered(request.service())) {
-    return grpc::Status(grpc::StatusCode::NOT_FOUND,
-                        absl::StrCat("this server offers no service named \"", request.service(),
-                                     "\"; it offers \"\" and gymrpc.v1.EnvService"));
+    return grpc::Status(
+        grpc::StatusCode::NOT_FOUND,
+        absl::StrCat("this server offers no service named \"", ShortForMessage(request.service()),
+                     "\"; it offers \"\" and gymrpc.v1.EnvService"));
   }
   std::lock_guard lock(mu_);
   response->set_status(StatusOf(request.service()));

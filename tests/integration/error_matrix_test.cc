@@ -265,6 +265,13 @@ std::vector<Case> Cases() {
          return RawCall(h, "/grpc.health.v1.Health/Check", "\x0a\x09short");
        },
        kInvalid, "not a valid grpc.health.v1.HealthCheckRequest"},
+      {"Health Check: a 10 KB service name",
+       [](Stub&, const Handles& h) {
+         // HealthCheckRequest.service (field 1) of 10,000 bytes: tag, varint length, bytes.
+         return RawCall(h, "/grpc.health.v1.Health/Check",
+                        absl::StrCat("\x0a\x90\x4e", std::string(10000, 'X')));
+       },
+       kNotFound, "(10000 bytes)"},
       {"Step: a truncated request",
        [](Stub&, const Handles& h) {
          v1::StepRequest request;
