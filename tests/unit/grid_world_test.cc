@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -406,6 +407,45 @@ TEST(GridWorldTest, TheModelIsBuiltOnlyWhenAskedAndStepsFollowItEitherWay) {
   std::unique_ptr<Env> registered = MakeRegistered();
   ASSERT_NE(registered, nullptr);
   EXPECT_TRUE(registered->has_transition_model());
+}
+
+// This process's resident set in KiB (VmRSS in /proc/self/status), or -1.
+int64_t ResidentKib() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      int64_t kib = -1;
+      status >> kib;
+      return kib;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return -1;
+}
+
+TEST(GridWorldTest, AMadeEnvironmentHoldsNoTransitionModelUntilOneIsAsked) {
+  // Ten 100x100 maps with four-way slip: their models would hold 66 MB, their maps 150 KB.
+  constexpr int kEnvs = 10;
+  std::vector<std::string> big(100, std::string(100, '.'));
+  big[0][0] = 'S';
+  big[99][99] = 'G';
+  const Struct kwargs = {{"map", Strings(big)}, {"slip", List{0.7, 0.1, 0.1, 0.1}}};
+  const int64_t before_kib = ResidentKib();
+  ASSERT_GT(before_kib, 0);
+  std::vector<std::unique_ptr<Env>> envs;
+  for (int i = 0; i < kEnvs; ++i) {
+    envs.push_back(MakeOk(kwargs));
+    ASSERT_NE(envs.back(), nullptr);
+    ASSERT_TRUE(envs.back()->Reset(static_cast<uint64_t>(i), {}).ok());
+    StepOk(*envs.back(), kRight);
+  }
+  const int64_t made_kib = ResidentKib();
+  EXPECT_LT(made_kib - before_kib, 8 << 10) << "made: " << before_kib << " -> " << made_kib;
+  // Asked for, the models are built, and the measure sees them.
+  for (const std::unique_ptr<Env>& env : envs) ASSERT_NE(env->transition_model(), nullptr);
+  const int64_t built_kib = ResidentKib();
+  EXPECT_GT(built_kib - made_kib, 30 << 10) << "built: " << made_kib << " -> " << built_kib;
 }
 
 TEST(GridWorldTest, WhatAnEnvironmentHoldsGrowsWithItsCellsAndSlip) {
