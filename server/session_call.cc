@@ -3,6 +3,8 @@
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
+#include "server/request_bytes.h"
 #include "wire/convert.h"
 
 namespace gymrpc::server {
@@ -20,7 +22,7 @@ SessionCall::SessionCall(IoQueue& io, const SessionServices& services)
 SessionCall::~SessionCall() {
   if (live_) {
     io_.sessions().erase(this);
-    services_.tracker.StreamClosed();
+    services_.tracker.StreamClosed(caller_);
     if (services_.metrics != nullptr) services_.metrics->StreamClosed();
   }
   io_.CallEnds();
@@ -42,13 +44,9 @@ void SessionCall::OnStarted(bool ok) {
     return Finish(wire::ToGrpcStatus(caller.status()));
   }
   caller_ = *std::move(caller);
-  if (!services_.tracker.StreamOpened()) {
-    if (services_.metrics != nullptr) services_.metrics->Refused(Refusal::kMaxStreams, caller_);
-    return Finish(grpc::Status(
-        grpc::StatusCode::RESOURCE_EXHAUSTED,
-        absl::StrCat("the server has its maximum of ", services_.tracker.max_streams(),
-                     " Session streams open (--max_streams); end streams you no longer use, or "
-                     "use unary calls")));
+  // The tracker counts a refusal in the metrics, by the limit reached.
+  if (grpc::Status opened = services_.tracker.StreamOpened(caller_); !opened.ok()) {
+    return Finish(opened);
   }
   live_ = true;
   if (services_.metrics != nullptr) services_.metrics->StreamOpened();
@@ -60,9 +58,22 @@ void SessionCall::EndIfIdle(const grpc::Status& status) {
   if (!writing_) Finish(status);
 }
 
+void SessionCall::EndIfIdleSince(Clock::time_point now) {
+  if (services_.idle_timeout.count() <= 0 || !reading_ ||
+      now - read_started_ <= services_.idle_timeout) {
+    return;
+  }
+  Finish(grpc::Status(
+      grpc::StatusCode::DEADLINE_EXCEEDED,
+      absl::StrCat("this Session stream sent no request for ",
+                   absl::FormatDuration(absl::FromChrono(services_.idle_timeout)),
+                   " (--stream_idle_timeout_seconds) and was ended; open a new one to go on")));
+}
+
 void SessionCall::StartRead() {
   reading_ = true;
-  stream_.Read(&request_, read_.tag());
+  read_started_ = Clock::now();
+  stream_.Read(&request_bytes_, read_.tag());
 }
 
 void SessionCall::OnRead(bool ok) {
@@ -71,25 +82,39 @@ void SessionCall::OnRead(bool ok) {
   // The client closed its side (or the call is gone): the session is over.
   if (!ok) return Finish(grpc::Status::OK);
   if (!services_.tracker.Begin()) return Finish(CallTracker::Unavailable());
-  response_.Clear();
-  const auto start = services_.metrics != nullptr ? std::chrono::steady_clock::now()
-                                                  : std::chrono::steady_clock::time_point();
-  const absl::Status status =
-      services_.handlers.SessionRequest(caller_, request_, &handle_, &response_);
-  if (services_.metrics != nullptr && status.ok()) {
-    services_.metrics->ObserveSessionRequest(request_, response_,
-                                             std::chrono::steady_clock::now() - start);
-  }
-  if (!status.ok()) {
+  if (grpc::Status status = Answer(); !status.ok()) {
     services_.tracker.End();
-    return Finish(wire::ToGrpcStatus(status));
+    return Finish(status);
   }
   writing_ = true;
-  stream_.Write(response_, written_.tag());
+  stream_.Write(response_bytes_, written_.tag());
+}
+
+grpc::Status SessionCall::Answer() {
+  response_.Clear();
+  ServerMetrics* const metrics = services_.metrics;
+  const auto start = metrics != nullptr ? Clock::now() : Clock::time_point();
+  absl::Status status = ParseRequest(request_bytes_, services_.max_request_bytes, request_);
+  request_bytes_.Clear();
+  if (status.ok()) {
+    status = services_.handlers.SessionRequest(caller_, request_, &handle_, &response_);
+    if (!status.ok()) return wire::ToGrpcStatus(status);
+  } else {
+    // A request too large or unreadable is refused as any other: inside the stream. What it
+    // asked is unknown, so its latency counts as method "Session".
+    request_.Clear();
+    wire::StatusToProto(status, response_.mutable_error());
+    if (metrics != nullptr && absl::IsResourceExhausted(status)) {
+      metrics->Refused(Refusal::kMaxMessageBytes, caller_);
+    }
+  }
+  if (metrics != nullptr) metrics->ObserveSessionRequest(request_, response_, Clock::now() - start);
+  return wire::ToGrpcStatus(SerializeResponse(response_, &response_bytes_));
 }
 
 void SessionCall::OnWritten(bool ok) {
   writing_ = false;
+  response_bytes_.Clear();
   services_.tracker.End();
   if (finish_started_) return DeleteIfDone();
   if (!ok) return Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream broke"));

@@ -1,8 +1,9 @@
 // gymrpc-server's metrics over HTTP, read as a Prometheus scrape reads them: after a short
 // load through the client with a token, /metrics has every metric with its type, the live
 // environments and steps of the load labelled by the token's number and never the token, the
-// Session stream's requests timed, a call without a token refused; and an address the server
-// cannot serve metrics on stops it before it listens.
+// Session stream's requests timed, a call without a token and one over --max_message_bytes
+// refused by reason; and an address the server cannot serve metrics on stops it before it
+// listens.
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -58,7 +59,7 @@ TEST(MetricsScrapeTest, AScrapeShowsTheLoadByTokenNumberAndNeverTheToken) {
   const std::string tokens = dir.Path("tokens");
   std::ofstream(tokens) << kFirstToken << "\n" << kSecondToken << "\n";
   absl::StatusOr<std::unique_ptr<MetricsServer>> server =
-      MetricsServer::Start({"--auth_token_file=" + tokens});
+      MetricsServer::Start({"--auth_token_file=" + tokens, "--max_message_bytes=4096"});
   ASSERT_TRUE(server.ok()) << server.status();
 
   const auto channel = client::MakeChannel((*server)->target(), {.auth_token = kSecondToken});
@@ -77,6 +78,11 @@ TEST(MetricsScrapeTest, AScrapeShowsTheLoadByTokenNumberAndNeverTheToken) {
   const auto no_token = client::MakeChannel((*server)->target());
   EXPECT_EQ(client::RemoteEnv::Make(no_token, "Taxi-v3").status().code(),
             absl::StatusCode::kUnauthenticated);
+  // Over --max_message_bytes but under twice it, so the server reads and refuses it itself.
+  EXPECT_EQ(client::RemoteEnv::Make(channel, "CartPole-v1", {{"padding", std::string(6000, 'x')}})
+                .status()
+                .code(),
+            absl::StatusCode::kResourceExhausted);
 
   absl::StatusOr<HttpResponse> scrape = HttpGet((*server)->metrics_target(), "/metrics");
   ASSERT_TRUE(scrape.ok()) << scrape.status();
@@ -101,6 +107,9 @@ TEST(MetricsScrapeTest, AScrapeShowsTheLoadByTokenNumberAndNeverTheToken) {
   EXPECT_EQ(
       ValueOf(text, R"(gymrpc_refusals_total{code="UNAUTHENTICATED",reason="auth_token_file"})"),
       1);
+  EXPECT_EQ(ValueOf(text, R"(gymrpc_refusals_total{client="token 2",code="RESOURCE_EXHAUSTED",)"
+                          R"(reason="max_message_bytes"})"),
+            1);
   EXPECT_GT(ValueOf(text, "process_resident_memory_bytes").value_or(0), 1 << 20);
   EXPECT_THAT(text, Not(HasSubstr(kFirstToken)));
   EXPECT_THAT(text, Not(HasSubstr(kSecondToken)));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -391,6 +392,78 @@ TEST(GridWorldTest, StepSamplesTheModelLikeCategoricalSample) {
       state = ObsOf(reset->observation);
     }
   }
+}
+
+TEST(GridWorldTest, TheModelIsBuiltOnlyWhenAskedAndStepsFollowItEitherWay) {
+  const Struct kwargs = {{"preset", "robot"}, {"slip", List{0.7, 0.1, 0.1, 0.1}}};
+  std::unique_ptr<Env> asked = MakeOk(kwargs);
+  std::unique_ptr<Env> never_asked = MakeOk(kwargs);
+  ASSERT_TRUE(asked && never_asked);
+  EXPECT_TRUE(never_asked->has_transition_model());
+  ASSERT_NE(asked->transition_model(), nullptr);
+  EXPECT_EQ(asked->transition_model(), asked->transition_model());  // built once
+  EXPECT_EQ(Trajectory(*asked, 7), Trajectory(*never_asked, 7));
+  // Through the registry's wrappers too, without building it.
+  std::unique_ptr<Env> registered = MakeRegistered();
+  ASSERT_NE(registered, nullptr);
+  EXPECT_TRUE(registered->has_transition_model());
+}
+
+// This process's resident set in KiB (VmRSS in /proc/self/status), or -1.
+int64_t ResidentKib() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      int64_t kib = -1;
+      status >> kib;
+      return kib;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return -1;
+}
+
+TEST(GridWorldTest, AMadeEnvironmentHoldsNoTransitionModelUntilOneIsAsked) {
+  // Ten 100x100 maps with four-way slip: their models would hold 66 MB, their maps 150 KB.
+  constexpr int kEnvs = 10;
+  std::vector<std::string> big(100, std::string(100, '.'));
+  big[0][0] = 'S';
+  big[99][99] = 'G';
+  const Struct kwargs = {{"map", Strings(big)}, {"slip", List{0.7, 0.1, 0.1, 0.1}}};
+  const int64_t before_kib = ResidentKib();
+  ASSERT_GT(before_kib, 0);
+  std::vector<std::unique_ptr<Env>> envs;
+  for (int i = 0; i < kEnvs; ++i) {
+    envs.push_back(MakeOk(kwargs));
+    ASSERT_NE(envs.back(), nullptr);
+    ASSERT_TRUE(envs.back()->Reset(static_cast<uint64_t>(i), {}).ok());
+    StepOk(*envs.back(), kRight);
+  }
+  const int64_t made_kib = ResidentKib();
+  EXPECT_LT(made_kib - before_kib, 8 << 10) << "made: " << before_kib << " -> " << made_kib;
+  // Asked for, the models are built, and the measure sees them.
+  for (const std::unique_ptr<Env>& env : envs) ASSERT_NE(env->transition_model(), nullptr);
+  const int64_t built_kib = ResidentKib();
+  EXPECT_GT(built_kib - made_kib, 30 << 10) << "built: " << made_kib << " -> " << built_kib;
+}
+
+TEST(GridWorldTest, WhatAnEnvironmentHoldsGrowsWithItsCellsAndSlip) {
+  auto held = [](const Struct& given) {
+    absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("GridWorld-v0", GridWorldSpec().kwargs, given);
+    EXPECT_TRUE(kwargs.ok()) << kwargs.status();
+    return GridWorldSpec().held_bytes(kwargs->values());
+  };
+  // 1 KiB fixed, 3 rows of 4 cells in std::string, 12 states x 4 actions of one outcome each.
+  EXPECT_EQ(held({}), 1024 + 3 * 32 + 12 * 4 * (24 + 32 + 16));
+  std::vector<std::string> big(100, std::string(100, '.'));
+  big[0][0] = 'S';
+  big[99][99] = 'G';
+  // 100 rows of 100 cells on the heap, 10,000 states x 4 actions of up to four outcomes.
+  EXPECT_EQ(held({{"map", Strings(big)}, {"slip", List{0.7, 0.1, 0.1, 0.1}}}),
+            1024 + 100 * (32 + 101 + 16) + 10000 * 4 * (24 + 4 * 32 + 16));
+  EXPECT_LT(held({{"map", Strings(big)}}),
+            held({{"map", Strings(big)}, {"slip", List{0.8, 0.1, 0.1, 0.0}}}));
 }
 
 TEST(GridWorldTest, RenderShowsTheAgentAndTheLastAction) {
