@@ -13,6 +13,7 @@
 #include "envs/physics/register_physics.h"
 #include "envs/registry.h"
 #include "envs/toy_text/register_toy_text.h"
+#include "server/call_tracker.h"
 #include "server/env_handlers.h"
 #include "server/session_store.h"
 #include "wire/convert.h"
@@ -180,6 +181,33 @@ TEST_F(MetricsTest, RefusalsNameTheLimitAndTheClient) {
   EXPECT_EQ(Sample(metrics_, "gymrpc_refusals_total",
                    {{"code", "UNAUTHENTICATED"}, {"reason", "auth_token_file"}}),
             1);
+}
+
+TEST_F(MetricsTest, ByteBudgetAndPerClientStreamRefusalsNameTheirFlags) {
+  SessionStore store({.max_bytes = 300, .max_bytes_per_owner = 200, .metrics = &metrics_});
+  // Within the total, over the client's budget; refused before anything is built.
+  EXPECT_EQ(store.CheckRoom("token 1", 1, 250).code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(Refusals("max_env_bytes_per_client", "token 1"), 1);
+  ASSERT_TRUE(store.Add("CartPole-v1", *registry_.Make("CartPole-v1"), "token 1", 200).ok());
+  EXPECT_EQ(
+      store.Add("CartPole-v1", *registry_.Make("CartPole-v1"), "token 2", 150).status().code(),
+      absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(Refusals("max_env_bytes", "token 2"), 1);
+  EXPECT_EQ(Refusals("max_env_bytes", "token 1"), std::nullopt);
+
+  CallTracker tracker(/*max_streams=*/2, /*max_streams_per_client=*/1, &metrics_);
+  ASSERT_TRUE(tracker.StreamOpened("token 1").ok());
+  EXPECT_EQ(tracker.StreamOpened("token 1").error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(Refusals("max_streams_per_client", "token 1"), 1);
+  ASSERT_TRUE(tracker.StreamOpened("token 2").ok());
+  EXPECT_EQ(tracker.StreamOpened("token 3").error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(Refusals("max_streams", "token 3"), 1);
+  EXPECT_EQ(Refusals("max_streams", "token 1"), std::nullopt);
+  tracker.StreamClosed("token 1");
+  tracker.StreamClosed("token 2");
+
+  metrics_.Refused(Refusal::kMaxMessageBytes, "token 1");
+  EXPECT_EQ(Refusals("max_message_bytes", "token 1"), 1);
 }
 
 TEST_F(MetricsTest, IdleReapsAreCountedAndLeaveTheGauge) {
