@@ -61,7 +61,9 @@ class EnvBase : public Env {
  protected:
   // `reset_options` are the spec's; their defaults fill in what a Reset leaves out.
   explicit EnvBase(std::vector<KwargSpec> reset_options = {})
-      : reset_options_(std::move(reset_options)), rng_(Rng::FromEntropy()) {}
+      : reset_options_(std::move(reset_options)),
+        default_reset_options_(Kwargs::WithDefaults(reset_options_, {})),
+        rng_(Rng::FromEntropy()) {}
 
   // InvalidArgument for options that are each valid but not together, or not with this
   // environment's kwargs (CartPole's low above high). None by default.
@@ -73,6 +75,8 @@ class EnvBase : public Env {
 
  private:
   std::vector<KwargSpec> reset_options_;
+  // What a Reset without options parses to, parsed once: most Resets pass none.
+  Kwargs default_reset_options_;
   Rng rng_;
 };
 
