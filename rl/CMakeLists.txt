@@ -57,6 +57,7 @@ add_library(gymrpc_train
   train/training_bookkeeping.cc
   train/training_settings.cc
   train/training_setup.cc
+  train/tuned_loop_settings.cc
   train/vector_loop.cc
 )
 target_link_libraries(gymrpc_train PUBLIC gymrpc_agents gymrpc_client gymrpc_tensorboard

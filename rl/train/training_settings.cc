@@ -10,6 +10,7 @@
 #include "rl/agents/make_agent.h"
 #include "rl/agents/tuned_hyperparameters.h"
 #include "rl/train/kwargs_flag.h"
+#include "rl/train/tuned_loop_settings.h"
 
 namespace gymrpc::train {
 namespace {
@@ -20,6 +21,17 @@ constexpr int64_t kMaxFrameStack = 1000;
 constexpr int64_t kMaxNumEnvs = 1024;
 
 }  // namespace
+
+void SetDefaultEvaluationCadence(LoopOptions& loop) {
+  const auto every = [](int64_t budget) {
+    return (budget + kDefaultEvaluations - 1) / kDefaultEvaluations;  // At most that many.
+  };
+  if (loop.max_steps > 0) {
+    loop.eval_every_steps = every(loop.max_steps);
+  } else if (loop.max_episodes > 0) {
+    loop.eval_every_episodes = every(loop.max_episodes);
+  }
+}
 
 std::set<std::string> TrainingFlagNames() {
   return {"env",
@@ -70,9 +82,11 @@ absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& fl
 
   settings.hyperparameters = flags.hyperparameters();
   ASSIGN_OR_RETURN(const bool tuned, flags.GetSwitch("tuned"));
+  TunedLoopSettings tuned_loop;
   if (tuned) {
     ASSIGN_OR_RETURN(auto values, agents::TunedHyperparameters(settings.agent, settings.env_id));
     settings.hyperparameters.insert(values.begin(), values.end());  // Keeps the given ones.
+    tuned_loop = TunedLoopSettingsOf(settings.agent, settings.env_id);
   }
 
   LoopOptions& loop = settings.loop;
@@ -80,9 +94,20 @@ absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& fl
   loop.seed = static_cast<uint64_t>(seed);
   ASSIGN_OR_RETURN(loop.max_steps, flags.GetInt("steps", 0));
   ASSIGN_OR_RETURN(loop.max_episodes, flags.GetInt("episodes", 0));
+  // Periodic evaluations keep the best policy, so they are on unless --eval_every=0 turns them
+  // off: the flag's cadence, else --tuned's, else the default.
   ASSIGN_OR_RETURN(const int64_t eval_every, flags.GetInt("eval_every", 0));
-  (loop.max_steps > 0 ? loop.eval_every_steps : loop.eval_every_episodes) = eval_every;
-  ASSIGN_OR_RETURN(const int64_t eval_episodes, flags.GetInt("eval_episodes", 10));
+  if (flags.Has("eval_every")) {
+    (loop.max_steps > 0 ? loop.eval_every_steps : loop.eval_every_episodes) = eval_every;
+  } else if (tuned_loop.eval_every_steps > 0) {
+    loop.eval_every_steps = tuned_loop.eval_every_steps;
+  } else {
+    SetDefaultEvaluationCadence(loop);
+  }
+  const bool evaluating = loop.eval_every_steps > 0 || loop.eval_every_episodes > 0;
+  ASSIGN_OR_RETURN(
+      const int64_t eval_episodes,
+      flags.GetInt("eval_episodes", tuned_loop.eval_episodes > 0 ? tuned_loop.eval_episodes : 10));
   loop.eval_episodes = static_cast<int>(eval_episodes);
   ASSIGN_OR_RETURN(loop.checkpoint_every_steps, flags.GetInt("checkpoint_every", 10'000));
   if (reconnect_seconds == 0) loop.max_reconnects_in_a_row = 0;
@@ -92,10 +117,13 @@ absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& fl
       return absl::InvalidArgumentError(
           absl::StrCat("--stop_at_eval_return=", stop, ": expected a number"));
     }
-    if (eval_every == 0) {
-      return absl::InvalidArgumentError("--stop_at_eval_return needs --eval_every");
+    if (!evaluating) {
+      return absl::InvalidArgumentError(
+          "--stop_at_eval_return needs periodic evaluations, which --eval_every=0 turns off");
     }
     loop.stop_at_eval_return = threshold;
+  } else if (evaluating) {
+    loop.stop_at_eval_return = tuned_loop.stop_at_eval_return;
   }
   return settings;
 }

@@ -7,6 +7,7 @@
 #ifndef GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
 #define GYMRPC_RL_TRAIN_TRAINING_SETTINGS_H_
 
+#include <cstdint>
 #include <map>
 #include <set>
 #include <string>
@@ -36,11 +37,24 @@ struct TrainingSettings {
   LoopOptions loop;
 };
 
+// Without --eval_every (and without --tuned's cadence), a run is evaluated this many times: often
+// enough to catch a policy that is good for a while and lost again (as DQN's can be), seldom
+// enough that evaluating costs a fraction of training.
+inline constexpr int64_t kDefaultEvaluations = 20;
+
+// Evaluate every ceil(budget / kDefaultEvaluations) steps with a step budget, else episodes with
+// an episode budget; nothing without a budget.
+void SetDefaultEvaluationCadence(LoopOptions& loop);
+
 // The names of the flags above, for FlagNames::tool (--tuned is a switch).
 std::set<std::string> TrainingFlagNames();
 
+// Evaluations are periodic by default: --eval_every=N sets the cadence (steps with --steps,
+// episodes with --episodes) and --eval_every=0 turns them off; without it, --tuned's cadence
+// (tuned_loop_settings.h) or the default above. --eval_episodes and --stop_at_eval_return
+// default to --tuned's when it has them; a given flag always wins.
 // InvalidArgument, naming the flag, without --env or --agent, for a malformed value, or for
-// --stop_at_eval_return without --eval_every; NotFound for --tuned on a pair without tuned
+// --stop_at_eval_return with --eval_every=0; NotFound for --tuned on a pair without tuned
 // settings. No budget is required here (gymrpc-train --load needs none).
 // With needs_agent false, --agent may be left out (a tool that plays no agent).
 absl::StatusOr<TrainingSettings> TrainingSettingsFromFlags(const CommandLine& flags,
