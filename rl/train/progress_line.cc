@@ -22,10 +22,18 @@ void ProgressLine::Update(int64_t episode, int64_t steps, double recent_mean_ret
   std::string line = absl::StrFormat("episode %d  steps %d  mean return(100) %.2f", episode, steps,
                                      recent_mean_return);
   for (const auto& [name, value] : metrics) absl::StrAppendFormat(&line, "  %s %.4g", name, value);
+  if (latest_evaluation_) {
+    absl::StrAppendFormat(&line, "  eval %.2f (best %.2f)", *latest_evaluation_, best_evaluation_);
+  }
   absl::StrAppendFormat(&line, "  %.0f steps/s", seconds > 0 ? steps / seconds : 0.0);
   // "\r" returns to the line's start, "\x1b[K" clears what a longer line left behind.
   std::fprintf(out_, "\r%s\x1b[K", line.c_str());
   std::fflush(out_);
+}
+
+void ProgressLine::ShowEvaluations(double latest_mean_return, double best_mean_return) {
+  latest_evaluation_ = latest_mean_return;
+  best_evaluation_ = best_mean_return;
 }
 
 }  // namespace gymrpc::train

@@ -241,6 +241,7 @@ absl::Status TrainingBookkeeping::EvaluateAndKeepBest() {
     result_.best_eval_step = result_.steps;
     RETURN_IF_ERROR(agent_.Save(directory_->File("best_policy")));
   }
+  progress_.ShowEvaluations(evaluation.mean_return, result_.best_eval_mean_return);
   if (options_.stop_at_eval_return && evaluation.mean_return >= *options_.stop_at_eval_return) {
     result_.stopped_early = true;
   }

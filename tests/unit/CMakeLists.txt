@@ -44,6 +44,7 @@ gymrpc_add_test(NAME n_step_returns_test SOURCES n_step_returns_test.cc LIBS gym
 gymrpc_add_test(NAME prioritized_replay_test SOURCES prioritized_replay_test.cc LIBS gymrpc_agents)
 gymrpc_add_test(NAME tuned_hyperparameters_test SOURCES tuned_hyperparameters_test.cc LIBS gymrpc_agents gymrpc_physics)
 gymrpc_add_test(NAME training_settings_test SOURCES training_settings_test.cc LIBS gymrpc_train)
+gymrpc_add_test(NAME progress_line_test SOURCES progress_line_test.cc LIBS gymrpc_train)
 gymrpc_add_test(NAME frame_stack_observation_test SOURCES frame_stack_observation_test.cc
                 LIBS gymrpc_train gymrpc_physics)
 gymrpc_add_test(NAME vector_loop_test SOURCES vector_loop_test.cc LIBS gymrpc_train gymrpc_physics)
