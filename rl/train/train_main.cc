@@ -5,9 +5,11 @@
 //
 // Flags of the tool are below; every other --name=value is a hyperparameter of the agent, by
 // the name of its config field (an unknown one is an error that lists the agent's names).
-// Writes DIR/episodes.csv, DIR/eval.csv, DIR/policy and DIR/best_policy, and ends with the
-// line "eval mean_return=<x> std=<y> episodes=<n>" for the kept policy. With --load=FILE it
-// only evaluates a saved policy.
+// Evaluates the greedy policy periodically (twenty times a run unless --eval_every or --tuned
+// says otherwise; --eval_every=0: never) and keeps the best evaluated one. Writes
+// DIR/episodes.csv, DIR/eval.csv, DIR/policy and DIR/best_policy, and ends with the line
+// "eval mean_return=<x> std=<y> episodes=<n> (best policy, from step <s>)" for the kept policy,
+// "(last policy)" without evaluations. With --load=FILE it only evaluates a saved policy.
 //
 // A server that goes away mid-run (a restart) costs the episode in flight: the tool waits for
 // it (--reconnect_seconds), makes its environments again and trains on. With --out it writes a
@@ -54,14 +56,17 @@ constexpr char kUsage[] =
     "  --frame_stack=K         the agent sees the last K observations, oldest first (Gymnasium's\n"
     "                          FrameStackObservation, padded with the reset observation; 1)\n"
     "  --seed=N                seeds the agent and the training episodes (0)\n"
-    "  --eval_every=N          evaluate every N steps (with --steps) or episodes (0: at the end)\n"
+    "  --eval_every=N          evaluate every N steps (with --steps) or episodes and keep the\n"
+    "                          best policy (--steps/20 or --episodes/20, rounded up; 0: none,\n"
+    "                          keep the last policy)\n"
     "  --eval_episodes=N       episodes per evaluation (10)\n"
     "  --stop_at_eval_return=X stop once an evaluation's mean return reaches X\n"
     "  --num_envs=N            collect from N copies at once (a vector environment with\n"
     "                          same-step autoreset; not for sarsa)\n"
     "  --tuned=true            start from the README's tuned hyperparameters for this agent and\n"
-    "                          environment (rl/agents/tuned_hyperparameters.h); given\n"
-    "                          hyperparameter flags override them\n"
+    "                          environment (rl/agents/tuned_hyperparameters.h) and the results'\n"
+    "                          --eval_every, --eval_episodes and --stop_at_eval_return\n"
+    "                          (rl/train/tuned_loop_settings.h); given flags override them\n"
     "  --out=DIR               where the CSV logs, policies and checkpoints go (created)\n"
     "  --checkpoint_every=N    with --out: a checkpoint every N steps, after every evaluation\n"
     "                          and at the end (10000; 0: none)\n"
@@ -84,9 +89,15 @@ FlagNames ToolFlags() {
   return names;
 }
 
-std::string EvalLine(const Evaluation& evaluation) {
-  return absl::StrFormat("eval mean_return=%.6g std=%.6g episodes=%d", evaluation.mean_return,
-                         evaluation.std_return, evaluation.returns.size());
+// Scripts read the fields by position; `policy` says which policy was evaluated.
+std::string EvalLine(const Evaluation& evaluation, const std::string& policy) {
+  return absl::StrFormat("eval mean_return=%.6g std=%.6g episodes=%d (%s)", evaluation.mean_return,
+                         evaluation.std_return, evaluation.returns.size(), policy);
+}
+
+std::string KeptPolicy(const TrainingResult& result) {
+  if (result.best_eval_step < 0) return "last policy";
+  return absl::StrCat("best policy, from step ", result.best_eval_step);
 }
 
 absl::Status Run(int argc, char** argv) {
@@ -138,7 +149,7 @@ absl::Status Run(int argc, char** argv) {
     RETURN_IF_ERROR(agent->Load(load));
     ASSIGN_OR_RETURN(Evaluation evaluation,
                      Evaluate(*eval_env, *agent, options.eval_episodes, options.final_eval_seed));
-    std::cout << EvalLine(evaluation) << std::endl;
+    std::cout << EvalLine(evaluation, "loaded from " + load) << std::endl;
     return absl::OkStatus();
   }
   options.out_dir = flags.Get("out");
@@ -199,7 +210,7 @@ absl::Status Run(int argc, char** argv) {
   }
   if (result.stopped_early) std::cerr << "; stopped at the --stop_at_eval_return threshold";
   std::cerr << "\n";
-  std::cout << EvalLine(result.final_evaluation) << std::endl;
+  std::cout << EvalLine(result.final_evaluation, KeptPolicy(result)) << std::endl;
   return absl::OkStatus();
 }
 

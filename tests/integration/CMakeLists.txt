@@ -30,6 +30,9 @@ target_compile_definitions(episode_tool_test
                            PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>"
                                    GYMRPC_EPISODE_PATH="$<TARGET_FILE:gymrpc-episode>")
 add_dependencies(episode_tool_test gymrpc-train gymrpc-episode)
+gymrpc_add_test(NAME train_tool_test SOURCES train_tool_test.cc LIBS gymrpc_server_process)
+target_compile_definitions(train_tool_test PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
+add_dependencies(train_tool_test gymrpc-train)
 gymrpc_add_test(NAME server_memory_test SOURCES server_memory_test.cc
                 LIBS gymrpc_client gymrpc_server_process gymrpc_bench_support)
 gymrpc_add_test(NAME error_matrix_test SOURCES error_matrix_test.cc

@@ -206,8 +206,9 @@ class ExamplesTest(unittest.TestCase):
                 "--learning_rate=0.5", "--discount=0.9")
             self.assertEqual(result.returncode, 0, result.stderr)
             # The shortest walk to the goal: 6 moves, -1 each but +10 on the last.
-            self.assertRegex(result.stdout,
-                             r"^eval mean_return=5 std=0 episodes=5$")
+            self.assertRegex(
+                result.stdout,
+                r"^eval mean_return=5 std=0 episodes=5 \(best policy, from step \d+\)$")
             episodes = (pathlib.Path(out) / "episodes.csv").read_text()
             self.assertEqual(len(episodes.splitlines()), 301)
             self.assertTrue(episodes.startswith(
