@@ -31,8 +31,9 @@ const char kSweepUsage[] =
     "  --server=HOST:PORT,...  the gymrpc-servers (127.0.0.1:50051); runs go round-robin\n"
     "  --parallel=N            runs at once (the number of servers)\n"
     "  --auth_token_file, --tls_ca_file, --tls_cert_file, --tls_key_file: as gymrpc-train\n"
-    "  --env_kwargs, --max_episode_steps, --tuned, --steps, --episodes, --eval_every,\n"
-    "  --eval_episodes (10), --stop_at_eval_return, --checkpoint_every, --reconnect_seconds:\n"
+    "  --env_kwargs, --max_episode_steps, --tuned, --steps, --episodes, --eval_every\n"
+    "  (--steps/20 or --episodes/20, rounded up; 0: none), --eval_episodes (10),\n"
+    "  --stop_at_eval_return, --checkpoint_every, --reconnect_seconds:\n"
     "                          each run's, as gymrpc-train's\n"
     "  --plot=false            skip the heatmaps (scripts/plot_sweep.py DIR draws them later)\n"
     "  --python=PATH           the interpreter with matplotlib for the heatmaps\n"
@@ -58,10 +59,25 @@ train::FlagNames ToolFlags() {
 std::vector<std::string> SettingsLines(const train::CommandLine& flags, const Grid& grid,
                                        const train::TrainingSettings& settings) {
   std::vector<std::string> lines;
-  for (const char* name : {"env", "env_kwargs", "max_episode_steps", "agent", "steps", "episodes",
-                           "eval_every", "eval_episodes", "stop_at_eval_return"}) {
+  for (const char* name :
+       {"env", "env_kwargs", "max_episode_steps", "agent", "steps", "episodes"}) {
     lines.push_back(absl::StrCat(name, "=", flags.Get(name)));
   }
+  // The evaluations the runs get where no flag says (the default cadence, --tuned's), so that a
+  // sweep made before a default changed is not resumed with other evaluations. A given flag is
+  // written as given, and 10 episodes, the default before and since, as nothing.
+  const train::LoopOptions& loop = settings.loop;
+  const auto given_or = [&flags](const char* name, const std::string& otherwise) {
+    return absl::StrCat(name, "=", flags.Has(name) ? flags.Get(name) : otherwise);
+  };
+  lines.push_back(given_or(
+      "eval_every",
+      absl::StrCat(loop.eval_every_steps > 0 ? loop.eval_every_steps : loop.eval_every_episodes)));
+  lines.push_back(
+      given_or("eval_episodes", loop.eval_episodes == 10 ? "" : absl::StrCat(loop.eval_episodes)));
+  lines.push_back(given_or("stop_at_eval_return", loop.stop_at_eval_return
+                                                      ? absl::StrCat(*loop.stop_at_eval_return)
+                                                      : ""));
   lines.push_back(absl::StrCat("tuned=", flags.Get("tuned", "false")));
   std::vector<std::string> axes;
   for (const GridAxis& axis : grid.axes()) axes.push_back(axis.name);

@@ -262,6 +262,14 @@ TEST(SweepTest, ASweepRecordsEveryRunDrawsItsHeatmapsAndResumesOnlyWhatIsMissing
     EXPECT_EQ(Field(run, "episodes"), "30");
     EXPECT_EQ(testing::DataRows(dir + "/episodes.csv").size(), 30u) << dir;
     EXPECT_TRUE(std::filesystem::exists(dir + "/policy")) << dir;
+    // No --eval_every: gymrpc-train's default cadence, every ceil(30 / 20) = 2 episodes, keeping
+    // the best evaluated policy.
+    const Csv evaluations = ReadCsv(dir + "/eval.csv");
+    ASSERT_EQ(evaluations.rows.size(), 15u) << dir;
+    EXPECT_EQ(Field(evaluations.rows[0], "episode"), "2");
+    EXPECT_EQ(Field(evaluations.rows[14], "episode"), "30");
+    EXPECT_TRUE(std::filesystem::exists(dir + "/best_policy")) << dir;
+    EXPECT_NE(Field(run, "best_eval_step"), "") << dir;
     // The row's figures are those of the episodes of final_eval.csv.
     const Csv evaluation = ReadCsv(dir + "/final_eval.csv");
     ASSERT_EQ(evaluation.rows.size(), 2u) << dir;
@@ -272,6 +280,8 @@ TEST(SweepTest, ASweepRecordsEveryRunDrawsItsHeatmapsAndResumesOnlyWhatIsMissing
     EXPECT_NEAR(Number(Field(run, "eval_max_return")), std::max(a, b), 1e-6);
   }
   EXPECT_EQ(ok, 8);
+  // The cadence the runs got is among the settings a resumed sweep must share.
+  EXPECT_THAT(testing::ReadFile(out + "/settings.txt"), HasSubstr("\neval_every=2\n"));
   std::map<std::string, int> runs_per_server;  // Round-robin: 6 each.
   for (const auto& run : runs.rows) ++runs_per_server[Field(run, "server")];
   EXPECT_EQ(runs_per_server[server->target()], 6);
