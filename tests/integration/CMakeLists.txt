@@ -87,3 +87,14 @@ target_link_libraries(learning_test PRIVATE gymrpc_train gymrpc_server_process G
                                             GTest::gtest GTest::gtest_main)
 gymrpc_set_warnings(learning_test)
 gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learning TIMEOUT 600)
+
+# The short commands of docs/agents.md and their figures (about a minute in all).
+add_executable(documented_commands_test documented_commands_test.cc)
+target_link_libraries(documented_commands_test PRIVATE gymrpc_server_process GTest::gmock
+                                                       GTest::gtest GTest::gtest_main)
+target_compile_definitions(documented_commands_test
+                           PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
+add_dependencies(documented_commands_test gymrpc-train)
+gymrpc_set_warnings(documented_commands_test)
+gtest_discover_tests(documented_commands_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS learning TIMEOUT 600)
