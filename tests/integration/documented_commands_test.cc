@@ -11,33 +11,22 @@
 #include <vector>
 
 #include "absl/strings/numbers.h"
-#include "tests/integration/child_process.h"
-#include "tests/integration/server_process.h"
-#include "tests/log_files.h"
-#include "tests/scratch_dir.h"
+#include "tests/integration/tool_test.h"
 
 namespace gymrpc::train {
 namespace {
 
 constexpr std::chrono::minutes kTimeout(5);
 
-class DocumentedCommandsTest : public ::testing::Test {
+class DocumentedCommandsTest : public testing::ToolTest {
  protected:
-  void SetUp() override {
-    absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-        testing::ServerProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = *std::move(server);
-  }
+  DocumentedCommandsTest() : ToolTest("documented_commands_test", kTimeout) {}
 
   // Runs gymrpc-train with --server and `flags` in the scratch directory; the mean return of
   // its final line, and that line in line_ (NaN when it has none).
   double Train(std::vector<std::string> flags) {
-    flags.insert(flags.begin(), {GYMRPC_TRAIN_PATH, "--server=" + server_->target()});
-    const int code =
-        testing::RunChild(flags, scratch_.Path("stdout"), scratch_.Path("stderr"), kTimeout);
-    const std::string out = testing::ReadFile(scratch_.Path("stdout"));
-    EXPECT_EQ(code, 0) << testing::ReadFile(scratch_.Path("stderr"));
+    EXPECT_EQ(Run(GYMRPC_TRAIN_PATH, std::move(flags)), 0) << err_;
+    const std::string& out = out_;
     std::smatch match;
     // As scripts/learning_curves reads it.
     if (!std::regex_search(out, match, std::regex("^eval mean_return=([^ ]*) (.*)\n"))) {
@@ -50,8 +39,6 @@ class DocumentedCommandsTest : public ::testing::Test {
     return mean_return;
   }
 
-  testing::ScratchDir scratch_{"documented_commands_test"};
-  std::unique_ptr<testing::ServerProcess> server_;
   std::string line_;
 };
 

@@ -13,9 +13,8 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "tests/integration/child_process.h"
-#include "tests/integration/server_process.h"
+#include "tests/integration/tool_test.h"
 #include "tests/log_files.h"
-#include "tests/scratch_dir.h"
 
 namespace gymrpc::train {
 namespace {
@@ -25,24 +24,9 @@ using ::testing::StartsWith;
 
 constexpr std::chrono::seconds kTimeout(120);
 
-class EpisodeToolTest : public ::testing::Test {
+class EpisodeToolTest : public testing::ToolTest {
  protected:
-  void SetUp() override {
-    absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-        testing::ServerProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = *std::move(server);
-  }
-
-  // Runs `program` with --server and `flags`; its exit code, stdout in out_, stderr in err_.
-  int Run(const std::string& program, std::vector<std::string> flags) {
-    flags.insert(flags.begin(), {program, "--server=" + server_->target()});
-    const int code =
-        testing::RunChild(flags, scratch_.Path("stdout"), scratch_.Path("stderr"), kTimeout);
-    out_ = testing::ReadFile(scratch_.Path("stdout"));
-    err_ = testing::ReadFile(scratch_.Path("stderr"));
-    return code;
-  }
+  EpisodeToolTest() : ToolTest("episode_tool_test", kTimeout) {}
 
   // Column `name` of a trace, a double per row (NaN for an empty cell).
   static std::vector<double> Column(const std::string& path, const std::string& name) {
@@ -63,11 +47,6 @@ class EpisodeToolTest : public ::testing::Test {
     }
     return values;
   }
-
-  testing::ScratchDir scratch_{"episode_tool_test"};
-  std::unique_ptr<testing::ServerProcess> server_;
-  std::string out_;
-  std::string err_;
 };
 
 TEST_F(EpisodeToolTest, PlaysThePolicyGymrpcTrainKeptWithTheSameFlags) {

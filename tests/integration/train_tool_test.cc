@@ -12,10 +12,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "tests/integration/child_process.h"
-#include "tests/integration/server_process.h"
-#include "tests/log_files.h"
-#include "tests/scratch_dir.h"
+#include "tests/integration/tool_test.h"
 
 namespace gymrpc::train {
 namespace {
@@ -26,35 +23,18 @@ using ::testing::MatchesRegex;
 
 constexpr std::chrono::seconds kTimeout(120);
 
-class TrainToolTest : public ::testing::Test {
+class TrainToolTest : public testing::ToolTest {
  protected:
-  void SetUp() override {
-    absl::StatusOr<std::unique_ptr<testing::ServerProcess>> server =
-        testing::ServerProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = *std::move(server);
-  }
+  TrainToolTest() : ToolTest("train_tool_test", kTimeout) {}
 
   // Runs gymrpc-train with --server and `flags`; its exit code, stdout in out_, stderr in err_.
-  int Train(std::vector<std::string> flags) {
-    flags.insert(flags.begin(), {GYMRPC_TRAIN_PATH, "--server=" + server_->target()});
-    const int code =
-        testing::RunChild(flags, scratch_.Path("stdout"), scratch_.Path("stderr"), kTimeout);
-    out_ = testing::ReadFile(scratch_.Path("stdout"));
-    err_ = testing::ReadFile(scratch_.Path("stderr"));
-    return code;
-  }
+  int Train(std::vector<std::string> flags) { return Run(GYMRPC_TRAIN_PATH, std::move(flags)); }
 
   // A small, quick DQN on CartPole-v1 with 400 steps, its files in `run`.
   static std::vector<std::string> SmallRun(const std::string& run) {
     return {"--env=CartPole-v1", "--agent=dqn",       "--hidden=16", "--learning_starts=100",
             "--steps=400",       "--eval_episodes=2", "--seed=1",    "--out=" + run};
   }
-
-  testing::ScratchDir scratch_{"train_tool_test"};
-  std::unique_ptr<testing::ServerProcess> server_;
-  std::string out_;
-  std::string err_;
 };
 
 TEST_F(TrainToolTest, WithoutEvalEveryTheBestOfTwentyEvaluationsIsKeptAndEvaluated) {
