@@ -81,12 +81,17 @@ gtest_discover_tests(prometheus_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS prometheus TIMEOUT 300
                                 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
-# The agents' learning targets, over the wire (ctest -L learning).
+# The agents' learning targets, over the wire (ctest -L learning): seed 0 of each in the default
+# suite, and the runs over seeds 0-4 (the tests named "...FiveSeeds", about 11 minutes of test
+# time) under their own label, learning_five_seeds, which scripts/test runs only when asked.
 add_executable(learning_test learning_test.cc)
 target_link_libraries(learning_test PRIVATE gymrpc_train gymrpc_server_process GTest::gmock
                                             GTest::gtest GTest::gtest_main)
 gymrpc_set_warnings(learning_test)
-gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learning TIMEOUT 600)
+gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-*FiveSeeds"
+                     PROPERTIES LABELS learning TIMEOUT 600)
+gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 TEST_FILTER "*FiveSeeds"
+                     PROPERTIES LABELS learning_five_seeds TIMEOUT 1200)
 
 # The short commands of docs/agents.md and their figures (about a minute in all).
 add_executable(documented_commands_test documented_commands_test.cc)

@@ -1,6 +1,8 @@
 // Learning, measured: the agents train against the real server over loopback with fixed seeds
-// and budgets, and must reach fixed targets: a greedy return in most seeds, a tracking error
-// near the PID's (CTest label "learning").
+// and budgets, and must reach fixed targets: a greedy return, a tracking error near the PID's
+// (CTest label "learning"). The default suite trains the seed-sweeping agents on seed 0 only;
+// the tests named "...FiveSeeds" train seeds 0-4 and need 4 of them (label "five_seeds", which
+// scripts/test leaves out unless asked: `ctest -L five_seeds`).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -33,11 +35,15 @@ Hyperparameters Tuned(const std::string& agent, const std::string& env_id) {
 
 class LearningTest : public testing::SharedServerTest {
  protected:
-  // Trains `agent_name` with its tuned settings on `env_id` over the wire for seeds 0-4
-  // (`options` with each seed), judges each kept policy on 100 fresh episodes, and returns how
-  // many reach `threshold`; 0, with a failure, when a call fails.
+  // Trains `agent_name` with its tuned settings on `env_id` over the wire for seeds 0 to
+  // `seeds - 1` (`options` with each seed), judges each kept policy on 100 fresh episodes, and
+  // returns how many reach `threshold`; 0, with a failure, when a call fails.
   static int SeedsReaching(const std::string& agent_name, const std::string& env_id,
-                           train::LoopOptions options, double threshold);
+                           train::LoopOptions options, double threshold, uint64_t seeds);
+
+  // Trains Q-learning on Taxi-v3 over the wire for seeds 0 to `seeds - 1` and returns how many
+  // seeds' greedy policies are optimal from every one of the 300 start states.
+  int TaxiSeedsOptimalFromEveryStart(uint64_t seeds);
 
   // Trains `agent_name` on the elevator as a residual agent on top of its PID, with
   // corrections of up to 5 N m (action_limit: the PID already tracks within millimetres), for
@@ -134,14 +140,16 @@ TEST_F(LearningTest, ValueIterationOverTheWireGivesThe3x4Table) {
   EXPECT_EQ(state, 3);
 }
 
-TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
+int LearningTest::TaxiSeedsOptimalFromEveryStart(uint64_t seeds) {
   std::unique_ptr<client::RemoteEnv> env = MakeOrDie("Taxi-v3");
   std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Taxi-v3");
-  ASSERT_TRUE(env && eval_env);
+  if (!env || !eval_env) return 0;
   absl::StatusOr<TransitionModel> model = env->GetTransitionModel();
-  ASSERT_TRUE(model.ok()) << model.status();
+  EXPECT_TRUE(model.ok()) << model.status();
+  if (!model.ok()) return 0;
   absl::StatusOr<PlanningResult> optimal = ValueIteration(*model, {.discount = 1.0});
-  ASSERT_TRUE(optimal.ok()) << optimal.status();
+  EXPECT_TRUE(optimal.ok()) << optimal.status();
+  if (!optimal.ok()) return 0;
   const std::vector<int64_t> starts = TaxiStartStates();
   double optimal_mean = 0.0;
   for (int64_t s : starts) optimal_mean += optimal->values[s] / starts.size();
@@ -151,14 +159,16 @@ TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
   // (tests/unit/tabular_agents_test.cc); 2000 leaves room.
   constexpr int kEpisodes = 2000;
   int optimal_seeds = 0;
-  for (uint64_t seed = 0; seed < 5; ++seed) {
+  for (uint64_t seed = 0; seed < seeds; ++seed) {
     Hyperparameters hyperparameters = Tuned("q_learning", "Taxi-v3");
     absl::StatusOr<std::unique_ptr<Agent>> agent = MakeAgent(
         "q_learning", env->observation_space(), env->action_space(), hyperparameters, seed);
-    ASSERT_TRUE(agent.ok()) << agent.status();
+    EXPECT_TRUE(agent.ok()) << agent.status();
+    if (!agent.ok()) return 0;
     absl::StatusOr<train::TrainingResult> result = train::Train(
         *env, *eval_env, **agent, {.max_episodes = kEpisodes, .seed = seed, .eval_episodes = 10});
-    ASSERT_TRUE(result.ok()) << result.status();
+    EXPECT_TRUE(result.ok()) << result.status();
+    if (!result.ok()) return 0;
     int suboptimal = 0;
     for (int64_t s : starts) {
       if (GreedyReturn(**agent, *model, s) < optimal->values[s] - 1e-9) ++suboptimal;
@@ -167,7 +177,15 @@ TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
               << " of 300 start states after " << kEpisodes << " episodes\n";
     if (suboptimal == 0) ++optimal_seeds;
   }
-  EXPECT_GE(optimal_seeds, 4);
+  return optimal_seeds;
+}
+
+TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartState) {
+  EXPECT_EQ(TaxiSeedsOptimalFromEveryStart(1), 1);
+}
+
+TEST_F(LearningTest, QLearningOnTaxiBecomesOptimalFromEveryStartStateInFourOfFiveSeeds) {
+  EXPECT_GE(TaxiSeedsOptimalFromEveryStart(5), 4);
 }
 
 TEST_F(LearningTest, SarsaOnTaxiReachesAGreedyMeanOf7Point5) {
@@ -186,12 +204,12 @@ TEST_F(LearningTest, SarsaOnTaxiReachesAGreedyMeanOf7Point5) {
 }
 
 int LearningTest::SeedsReaching(const std::string& agent_name, const std::string& env_id,
-                                train::LoopOptions options, double threshold) {
+                                train::LoopOptions options, double threshold, uint64_t seeds) {
   std::unique_ptr<client::RemoteEnv> env = MakeOrDie(env_id);
   std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie(env_id);
   if (!env || !eval_env) return 0;
   int successes = 0;
-  for (uint64_t seed = 0; seed < 5; ++seed) {
+  for (uint64_t seed = 0; seed < seeds; ++seed) {
     Hyperparameters hyperparameters = Tuned(agent_name, env_id);
     absl::StatusOr<std::unique_ptr<Agent>> agent =
         MakeAgent(agent_name, env->observation_space(), env->action_space(), hyperparameters, seed);
@@ -213,16 +231,21 @@ int LearningTest::SeedsReaching(const std::string& agent_name, const std::string
   return successes;
 }
 
+// 100,000 steps, twice the 50,000 that Stable-Baselines3's DQN with rl-zoo's settings trains
+// CartPole-v1 for; training stops once 10 evaluation episodes all last the full 500 steps.
+train::LoopOptions CartPoleBudget() {
+  return {.max_steps = 100000,
+          .eval_every_steps = 2500,
+          .eval_episodes = 10,
+          .stop_at_eval_return = 500.0};
+}
+
+TEST_F(LearningTest, DqnOverTheWireBalancesCartPole) {
+  EXPECT_EQ(SeedsReaching("dqn", "CartPole-v1", CartPoleBudget(), 475, 1), 1);
+}
+
 TEST_F(LearningTest, DqnOverTheWireBalancesCartPoleInFourOfFiveSeeds) {
-  // 100,000 steps, twice the 50,000 that Stable-Baselines3's DQN with rl-zoo's settings trains
-  // CartPole-v1 for; training stops once 10 evaluation episodes all last the full 500 steps.
-  EXPECT_GE(SeedsReaching("dqn", "CartPole-v1",
-                          {.max_steps = 100000,
-                           .eval_every_steps = 2500,
-                           .eval_episodes = 10,
-                           .stop_at_eval_return = 500.0},
-                          475),
-            4);
+  EXPECT_GE(SeedsReaching("dqn", "CartPole-v1", CartPoleBudget(), 475, 5), 4);
 }
 
 TEST_F(LearningTest, DqnCollectingFromEightCopiesBalancesCartPole) {
@@ -250,16 +273,21 @@ TEST_F(LearningTest, DqnCollectingFromEightCopiesBalancesCartPole) {
   EXPECT_GE(judged->mean_return, 475);
 }
 
+// 20,000 steps, the budget of RLtools' own TD3 Pendulum-v1 example; an evaluation at -150 or
+// better ends training early.
+train::LoopOptions DdpgPendulumBudget() {
+  return {.max_steps = 20000,
+          .eval_every_steps = 2000,
+          .eval_episodes = 10,
+          .stop_at_eval_return = -150.0};
+}
+
+TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUp) {
+  EXPECT_EQ(SeedsReaching("ddpg", "Pendulum-v1", DdpgPendulumBudget(), -200, 1), 1);
+}
+
 TEST_F(LearningTest, DdpgOverTheWireSwingsThePendulumUpInFourOfFiveSeeds) {
-  // 20,000 steps, the budget of RLtools' own TD3 Pendulum-v1 example; an evaluation at -150 or
-  // better ends training early.
-  EXPECT_GE(SeedsReaching("ddpg", "Pendulum-v1",
-                          {.max_steps = 20000,
-                           .eval_every_steps = 2000,
-                           .eval_episodes = 10,
-                           .stop_at_eval_return = -150.0},
-                          -200),
-            4);
+  EXPECT_GE(SeedsReaching("ddpg", "Pendulum-v1", DdpgPendulumBudget(), -200, 5), 4);
 }
 
 TEST_F(LearningTest, ResidualDdpgBeatsThePidOnThePendulumCart) {
@@ -345,13 +373,13 @@ TEST_F(LearningTest, ResidualDdpgOnTheElevatorTracksWithinTwentyPercentOfThePid)
 // trips, which the continuous-control agents' tests need to stay short.
 int SeedsReachingOnCopies(const std::shared_ptr<grpc::Channel>& channel, client::Env& eval_env,
                           const std::string& agent_name, const std::string& env_id, int copies,
-                          train::LoopOptions options, double threshold) {
+                          train::LoopOptions options, double threshold, uint64_t seeds) {
   absl::StatusOr<std::unique_ptr<client::RemoteVectorEnv>> envs = client::RemoteVectorEnv::Make(
       channel, env_id, copies, {}, {.autoreset_mode = AutoresetMode::kSameStep});
   EXPECT_TRUE(envs.ok()) << envs.status();
   if (!envs.ok()) return 0;
   int successes = 0;
-  for (uint64_t seed = 0; seed < 5; ++seed) {
+  for (uint64_t seed = 0; seed < seeds; ++seed) {
     Hyperparameters hyperparameters = Tuned(agent_name, env_id);
     absl::StatusOr<std::unique_ptr<Agent>> agent = MakeAgent(
         agent_name, eval_env.observation_space(), eval_env.action_space(), hyperparameters, seed);
@@ -384,20 +412,31 @@ train::LoopOptions PendulumBudget() {
           .stop_at_eval_return = -146.0};
 }
 
+// Trains `agent_name` on 4 copies of Pendulum-v1 for seeds 0 to `seeds - 1` with
+// PendulumBudget() and returns how many reach -150.
+int PendulumSeedsOnCopies(const std::shared_ptr<grpc::Channel>& channel,
+                          std::unique_ptr<client::RemoteEnv> eval_env,
+                          const std::string& agent_name, uint64_t seeds) {
+  EXPECT_NE(eval_env, nullptr);
+  if (eval_env == nullptr) return 0;
+  return SeedsReachingOnCopies(channel, *eval_env, agent_name, "Pendulum-v1", 4, PendulumBudget(),
+                               -150, seeds);
+}
+
+TEST_F(LearningTest, Td3OverTheWireSwingsThePendulumUpToMinus150) {
+  EXPECT_EQ(PendulumSeedsOnCopies(*channel_, MakeOrDie("Pendulum-v1"), "td3", 1), 1);
+}
+
 TEST_F(LearningTest, Td3OverTheWireSwingsThePendulumUpToMinus150InFourOfFiveSeeds) {
-  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Pendulum-v1");
-  ASSERT_NE(eval_env, nullptr);
-  EXPECT_GE(
-      SeedsReachingOnCopies(*channel_, *eval_env, "td3", "Pendulum-v1", 4, PendulumBudget(), -150),
-      4);
+  EXPECT_GE(PendulumSeedsOnCopies(*channel_, MakeOrDie("Pendulum-v1"), "td3", 5), 4);
+}
+
+TEST_F(LearningTest, SacOverTheWireSwingsThePendulumUpToMinus150) {
+  EXPECT_EQ(PendulumSeedsOnCopies(*channel_, MakeOrDie("Pendulum-v1"), "sac", 1), 1);
 }
 
 TEST_F(LearningTest, SacOverTheWireSwingsThePendulumUpToMinus150InFourOfFiveSeeds) {
-  std::unique_ptr<client::RemoteEnv> eval_env = MakeOrDie("Pendulum-v1");
-  ASSERT_NE(eval_env, nullptr);
-  EXPECT_GE(
-      SeedsReachingOnCopies(*channel_, *eval_env, "sac", "Pendulum-v1", 4, PendulumBudget(), -150),
-      4);
+  EXPECT_GE(PendulumSeedsOnCopies(*channel_, MakeOrDie("Pendulum-v1"), "sac", 5), 4);
 }
 
 }  // namespace
