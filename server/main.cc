@@ -15,8 +15,10 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "common/text_file.h"
 #include "common/thread_pool.h"
 #include "envs/physics/register_physics.h"
@@ -37,6 +39,10 @@ DEFINE_string(host, "127.0.0.1",
               "Address to listen on. The default serves this machine only; listening on another "
               "interface (e.g. 0.0.0.0) exposes the server to the network.");
 DEFINE_int32(port, 50051, "Port to listen on; 0 lets the kernel pick a free one.");
+DEFINE_string(listen, "",
+              "More addresses to listen on beside --host:--port, comma-separated: unix:PATH for "
+              "a Unix-domain socket (clients on this machine skip TCP; the socket file's "
+              "permissions say who may connect, and a stale one is replaced), or HOST:PORT.");
 DEFINE_int32(max_envs, 1024,
              "Maximum number of live environments, a vector environment counting its copies; "
              "Make beyond it fails.");
@@ -285,16 +291,28 @@ int main(int argc, char** argv) {
   const std::shared_ptr<grpc::ServerCredentials> credentials = ServerCredentials();
   if (credentials == nullptr) return EXIT_FAILURE;
   builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), credentials, &port);
+  const std::vector<std::string> more_addresses =
+      absl::StrSplit(FLAGS_listen, ',', absl::SkipWhitespace());
+  // gRPC sets each selected port at BuildAndStart: 0 for an address it could not listen on.
+  std::vector<int> more_ports(more_addresses.size(), 0);
+  for (size_t i = 0; i < more_addresses.size(); ++i) {
+    builder.AddListeningPort(more_addresses[i], credentials, &more_ports[i]);
+  }
   builder.SetMaxReceiveMessageSize(gymrpc::server::TransportMessageLimit(FLAGS_max_message_bytes));
   env_server.AddTo(builder);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {
     LOG(ERROR) << "cannot listen on " << HostPort(FLAGS_host, FLAGS_port)
-               << " (is the port in use, or the address not on this machine?)";
+               << " and --listen=" << FLAGS_listen
+               << " (is a port in use, an address not on this machine, or a socket's directory "
+                  "missing or not writable?)";
     return EXIT_FAILURE;
   }
   env_server.Start(server.get());
   std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
+  for (const std::string& address : more_addresses) {
+    std::cout << "gymrpc-server listening on " << address << std::endl;
+  }
   if (metrics->endpoint != nullptr) {
     std::cout << "gymrpc-server metrics on " << metrics->endpoint->address() << std::endl;
   }

@@ -79,6 +79,25 @@ function run(file, args, env = process.env) {
   });
 }
 
+describe('the Node.js client over a Unix-domain socket', { timeout: 60_000 }, () => {
+  it('plays Taxi-v3 on a server that also listens on unix:PATH', async () => {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gymrpc-node-'));
+    const socket = `unix:${path.join(dir, 'gymrpc.sock')}`;
+    const server = await ServerProcess.start(pathFromEnv('GYMRPC_SERVER'), [`--listen=${socket}`]);
+    try {
+      const env = await RemoteEnv.make(socket, 'Taxi-v3');
+      const reset = await env.reset({ seed: 42 });
+      assert.equal(reset.observation, gymnasiumResetObservation(42));
+      const step = await env.step(0);
+      assert.ok(TAXI_REWARDS.includes(step.reward), `reward ${step.reward}`);
+      await env.close();
+    } finally {
+      server.kill();
+      fs.rmSync(dir, { recursive: true, force: true });
+    }
+  });
+});
+
 describe('the Node.js client against gymrpc-server', { timeout: 240_000 }, () => {
   let server;
   let target;

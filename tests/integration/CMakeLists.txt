@@ -50,6 +50,10 @@ gymrpc_add_test(NAME server_lifecycle_test SOURCES server_lifecycle_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME server_fairness_test SOURCES server_fairness_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
+gymrpc_add_test(NAME unix_socket_test SOURCES unix_socket_test.cc
+                LIBS gymrpc_client gymrpc_server_process)
+target_compile_definitions(unix_socket_test PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>")
+add_dependencies(unix_socket_test gymrpc-train)
 
 target_link_libraries(server_lifecycle_test PRIVATE grpc_service_protos)
 gymrpc_add_test(NAME multi_server_vector_env_test SOURCES multi_server_vector_env_test.cc
