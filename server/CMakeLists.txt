@@ -5,6 +5,8 @@ add_library(gymrpc_server_lib
   env_handlers.cc
   env_server.cc
   health_service.cc
+  lease_call.cc
+  lease_table.cc
   session_call.cc
   session_store.cc
 )

@@ -42,7 +42,11 @@ absl::StatusOr<envs::VectorEnv*> VectorEnvOf(const Session& session, absl::strin
 
 EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions, ThreadPool* pool,
                          int max_vector_copies)
-    : registry_(registry), sessions_(sessions), pool_(pool), max_vector_copies_(max_vector_copies) {
+    : registry_(registry),
+      sessions_(sessions),
+      leases_(sessions, sessions.max_sessions()),
+      pool_(pool),
+      max_vector_copies_(max_vector_copies) {
   for (const EnvSpec* spec : registry_.List()) {
     // The spaces of an id depend on its kwargs; the listing shows those of the defaults.
     absl::StatusOr<std::unique_ptr<envs::Env>> env = registry_.Make(spec->id);
@@ -68,6 +72,8 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
         "(ListEnvs lists them all)");
   }
   ASSIGN_OR_RETURN(const EnvSpec* spec, registry_.Find(request.env_id()));
+  // Refused before the environment is made, not after.
+  if (!request.lease_id().empty()) RETURN_IF_ERROR(leases_.Check(request.lease_id(), caller));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
   if (request.has_num_envs()) {
@@ -86,10 +92,27 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
                                   request.render_mode(), max_episode_steps));
   SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env), caller));
+  RETURN_IF_ERROR(BindToLease(caller, request, handle));
   VLOG(1) << "made " << spec->id << " " << handle;
   response->set_handle(std::move(handle));
   return absl::OkStatus();
 }
+
+absl::Status EnvHandlers::BindToLease(const std::string& caller, const v1::MakeRequest& request,
+                                      const std::string& handle) {
+  if (request.lease_id().empty()) return absl::OkStatus();
+  const absl::Status bound = leases_.Bind(request.lease_id(), caller, handle);
+  if (!bound.ok()) sessions_.Remove(handle, caller).IgnoreError();
+  return bound;
+}
+
+absl::Status EnvHandlers::OpenLease(const std::string& caller, v1::LeaseResponse* response) {
+  ASSIGN_OR_RETURN(std::string lease_id, leases_.Open(caller));
+  response->set_lease_id(std::move(lease_id));
+  return absl::OkStatus();
+}
+
+void EnvHandlers::EndLease(const std::string& lease_id) { leases_.End(lease_id); }
 
 absl::Status EnvHandlers::Reset(const std::string& caller, const v1::ResetRequest& request,
                                 v1::ResetResponse* response) {
@@ -133,6 +156,7 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
                        /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle,
                    sessions_.Add(spec.id, std::move(vector_env), caller, request.pack_infos()));
+  RETURN_IF_ERROR(BindToLease(caller, request, handle));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
   response->set_handle(std::move(handle));
   response->set_num_envs(num_envs);
@@ -193,6 +217,7 @@ absl::Status EnvHandlers::Close(const std::string& caller, const v1::CloseReques
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
   RETURN_IF_ERROR(sessions_.Remove(request.handle(), caller));
+  leases_.Unbind(request.handle());
   VLOG(1) << "closed " << request.handle();
   return absl::OkStatus();
 }

@@ -10,6 +10,7 @@
 #include "common/thread_pool.h"
 #include "envs/registry.h"
 #include "gymrpc/v1/env_service.pb.h"
+#include "server/lease_table.h"
 #include "server/session_store.h"
 
 namespace gymrpc::server {
@@ -52,6 +53,12 @@ class EnvHandlers {
   absl::Status SessionRequest(const std::string& caller, const v1::SessionRequest& request,
                               std::string* bound_handle, v1::SessionResponse* response);
 
+  // A Lease call opened: a new lease of `caller`, its id in the response.
+  absl::Status OpenLease(const std::string& caller, v1::LeaseResponse* response);
+  // A Lease call ended: closes the environments made with `lease_id` that are still open.
+  void EndLease(const std::string& lease_id);
+  size_t open_leases() const { return leases_.size(); }
+
  private:
   absl::Status ResetHandle(const std::string& caller, const std::string& handle,
                            const v1::ResetRequest& request, v1::ResetResponse* response);
@@ -68,9 +75,14 @@ class EnvHandlers {
   absl::Status MakeVector(const std::string& caller, const v1::MakeRequest& request,
                           const EnvSpec& spec, std::optional<int> max_episode_steps,
                           v1::MakeResponse* response);
+  // Binds a new environment to the request's lease, if it names one; closes it if the lease
+  // ended meanwhile.
+  absl::Status BindToLease(const std::string& caller, const v1::MakeRequest& request,
+                           const std::string& handle);
 
   const envs::Registry& registry_;
   SessionStore& sessions_;
+  LeaseTable leases_;
   ThreadPool* pool_;
   const int max_vector_copies_;
   v1::ListEnvsResponse listing_;

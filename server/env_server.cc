@@ -14,6 +14,8 @@ EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue
         // Over a copy, so that the loop does not depend on when a stream leaves the set.
         const std::vector<SessionCall*> sessions(io.sessions().begin(), io.sessions().end());
         for (SessionCall* session : sessions) session->EndIfIdle(CallTracker::Unavailable());
+        const std::vector<LeaseCall*> leases(io.leases().begin(), io.leases().end());
+        for (LeaseCall* lease : leases) lease->End(CallTracker::Unavailable());
       }),
       stop([this] { io.Stop(); }) {}
 
@@ -44,6 +46,7 @@ EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, 
           [this](const grpc::ServerContext&, const HealthService::Request& request,
                  HealthService::Response* response) { return health_.Answer(request, response); }});
   await_first_calls_.push_back([this](IoQueue& io) { SessionCall::Await(io, session_services_); });
+  await_first_calls_.push_back([this](IoQueue& io) { LeaseCall::Await(io, lease_services_); });
 }
 
 template <typename Service, typename Request, typename Response, typename Handle>

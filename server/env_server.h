@@ -11,8 +11,8 @@
 // not, since probes carry no credentials.
 //
 // Draining (call_tracker.h): from StartDraining() on, the health service says NOT_SERVING, new
-// calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams are ended,
-// and the calls in flight finish; only then does Shutdown stop gRPC.
+// calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams and Lease
+// calls are ended, and the calls in flight finish; only then does Shutdown stop gRPC.
 #ifndef GYMRPC_SERVER_ENV_SERVER_H_
 #define GYMRPC_SERVER_ENV_SERVER_H_
 
@@ -32,6 +32,7 @@
 #include "server/env_handlers.h"
 #include "server/health_service.h"
 #include "server/io_queue.h"
+#include "server/lease_call.h"
 #include "server/session_call.h"
 #include "server/unary_call.h"
 
@@ -73,6 +74,7 @@ class EnvServer {
   struct IoThread {
     explicit IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue);
     IoQueue io;
+    // Ends the idle Session streams and every Lease call of the queue.
     FunctionEvent end_idle_sessions;
     FunctionEvent stop;
     grpc::Alarm drain_alarm;
@@ -97,6 +99,7 @@ class EnvServer {
   v1::EnvService::AsyncService service_;
   HealthService health_;
   const SessionServices session_services_{service_, handlers_, authenticator_, tracker_};
+  const LeaseServices lease_services_{service_, handlers_, authenticator_, tracker_};
   // The methods' descriptions, which their calls point to, and what awaits each one's first call
   // on a queue.
   std::vector<std::shared_ptr<void>> methods_;

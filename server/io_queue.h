@@ -12,6 +12,7 @@
 
 namespace gymrpc::server {
 
+class LeaseCall;
 class SessionCall;
 
 class IoQueue {
@@ -36,6 +37,8 @@ class IoQueue {
 
   // The live Session streams on this queue, which the drain ends.
   std::unordered_set<SessionCall*>& sessions() { return sessions_; }
+  // The live Lease calls on this queue, which the drain ends too.
+  std::unordered_set<LeaseCall*>& leases() { return leases_; }
 
   // Takes the next event off the queue and completes it; false once the queue is shut down and
   // empty.
@@ -52,6 +55,7 @@ class IoQueue {
   int live_calls_ = 0;
   bool stopping_ = false;
   std::unordered_set<SessionCall*> sessions_;
+  std::unordered_set<LeaseCall*> leases_;
 };
 
 }  // namespace gymrpc::server

@@ -36,6 +36,7 @@ gymrpc_add_test(NAME remote_vector_env_test SOURCES remote_vector_env_test.cc
                 LIBS gymrpc_client gymrpc_physics gymrpc_server_process)
 gymrpc_add_test(NAME session_stream_test SOURCES session_stream_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
+gymrpc_add_test(NAME lease_test SOURCES lease_test.cc LIBS gymrpc_proto gymrpc_server_process)
 gymrpc_add_test(NAME server_errors_test SOURCES server_errors_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME server_lifecycle_test SOURCES server_lifecycle_test.cc

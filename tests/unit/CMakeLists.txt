@@ -13,6 +13,7 @@ gymrpc_add_test(NAME vector_env_test SOURCES vector_env_test.cc LIBS gymrpc_phys
 gymrpc_add_test(NAME convert_test SOURCES convert_test.cc LIBS gymrpc_wire)
 gymrpc_add_test(NAME packed_infos_test SOURCES packed_infos_test.cc LIBS gymrpc_wire)
 gymrpc_add_test(NAME session_store_test SOURCES session_store_test.cc LIBS gymrpc_server_lib)
+gymrpc_add_test(NAME lease_table_test SOURCES lease_table_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME authenticator_test SOURCES authenticator_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME canvas_test SOURCES canvas_test.cc LIBS gymrpc_envs)
 gymrpc_add_test(NAME png_test SOURCES png_test.cc LIBS gymrpc_client PkgConfig::STB)
