@@ -3,6 +3,7 @@
 add_library(gymrpc_physics
   bullet_world.cc
   cart_pole.cc
+  cart_pole_equations.cc
   cart_pole_render.cc
   cart_target.cc
   elevator.cc
@@ -21,3 +22,6 @@ add_library(gymrpc_physics
 )
 target_link_libraries(gymrpc_physics PUBLIC gymrpc_envs PkgConfig::BULLET)
 gymrpc_set_warnings(gymrpc_physics)
+# Gymnasium's CartPole arithmetic, operation for operation: no multiply and add may be fused into
+# an FMA (a -march with FMA, such as x86-64-v3, would otherwise allow it; numpy never fuses).
+set_source_files_properties(cart_pole_equations.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

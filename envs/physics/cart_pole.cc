@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "envs/physics/bullet_world.h"
+#include "envs/physics/cart_pole_equations.h"
 #include "envs/physics/cart_pole_render.h"
 
 namespace gymrpc::envs {
@@ -58,16 +59,18 @@ Tensor Observation(const CartPoleState& s) {
 }
 
 Space ObservationSpace() {
-  const double f32_max = std::numeric_limits<float>::max();
-  return Space::Box({-2 * kXThreshold, -f32_max, -2 * kThetaThreshold, -f32_max},
-                    {2 * kXThreshold, f32_max, 2 * kThetaThreshold, f32_max}, {4});
+  const double inf = std::numeric_limits<double>::infinity();
+  return Space::Box({-2 * kXThreshold, -inf, -2 * kThetaThreshold, -inf},
+                    {2 * kXThreshold, inf, 2 * kThetaThreshold, inf}, {4});
 }
 
 }  // namespace
 
-CartPoleEnv::CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward)
+CartPoleEnv::CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward,
+                         CartPolePhysics physics)
     : EnvBase(CartPoleSpec().reset_options),
       integrator_(integrator),
+      physics_(physics),
       continuous_(continuous),
       sutton_barto_reward_(sutton_barto_reward),
       observation_space_(ObservationSpace()),
@@ -79,11 +82,13 @@ CartPoleEnv::CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool su
 CartPoleEnv::~CartPoleEnv() = default;
 
 CartPoleState CartPoleEnv::state() const {
+  if (physics_ == CartPolePhysics::kGymnasium) return gymnasium_state_;
   return {body_->getJointPos(kCart), body_->getJointVel(kCart), body_->getJointPos(kPole),
           body_->getJointVel(kPole)};
 }
 
 void CartPoleEnv::set_state(const CartPoleState& s) {
+  gymnasium_state_ = s;
   body_->setJointPos(kCart, s.x);
   body_->setJointVel(kCart, s.x_dot);
   body_->setJointPos(kPole, s.theta);
@@ -114,20 +119,12 @@ ResetResult CartPoleEnv::StartEpisode(const Kwargs& options) {
 absl::StatusOr<StepResult> CartPoleEnv::Step(const Tensor& action) {
   const double force =
       continuous_ ? kForce * action.AsDouble(0) : (action.AsInt64(0) == 1 ? kForce : -kForce);
-  const CartPoleState before = state();
-  body_->clearForcesAndTorques();
-  body_->addJointTorque(kCart, force);
-  // Bullet's step: the accelerations at `before`, velocities v + tau * a, then positions
-  // advanced with the new velocities (semi-implicit Euler).
-  world_->Step(kTau);
-  CartPoleState after = state();
-  if (integrator_ == CartPoleIntegrator::kEuler) {
-    // Gymnasium's explicit Euler keeps Bullet's velocities (its x_dot + tau * xacc) but
-    // advances the positions with the velocities from before the step.
-    after.x = before.x + kTau * before.x_dot;
-    after.theta = before.theta + kTau * before.theta_dot;
-    body_->setJointPos(kCart, after.x);
-    body_->setJointPos(kPole, after.theta);
+  CartPoleState after;
+  if (physics_ == CartPolePhysics::kGymnasium) {
+    gymnasium_state_ = GymnasiumCartPoleStep(gymnasium_state_, force, integrator_);
+    after = gymnasium_state_;
+  } else {
+    after = BulletStep(state(), force);
   }
 
   const bool terminated = after.x < -kXThreshold || after.x > kXThreshold ||
@@ -144,6 +141,24 @@ absl::StatusOr<StepResult> CartPoleEnv::Step(const Tensor& action) {
   return StepResult{Observation(after), reward, terminated, false, {}};
 }
 
+CartPoleState CartPoleEnv::BulletStep(const CartPoleState& before, double force) {
+  body_->clearForcesAndTorques();
+  body_->addJointTorque(kCart, force);
+  // Bullet's step: the accelerations at `before`, velocities v + tau * a, then positions
+  // advanced with the new velocities (semi-implicit Euler).
+  world_->Step(kTau);
+  CartPoleState after = state();
+  if (integrator_ == CartPoleIntegrator::kEuler) {
+    // Gymnasium's explicit Euler keeps Bullet's velocities (its x_dot + tau * xacc) but
+    // advances the positions with the velocities from before the step.
+    after.x = before.x + kTau * before.x_dot;
+    after.theta = before.theta + kTau * before.theta_dot;
+    body_->setJointPos(kCart, after.x);
+    body_->setJointPos(kPole, after.theta);
+  }
+  return after;
+}
+
 absl::StatusOr<RenderFrame> CartPoleEnv::Render() { return RenderFrame(RenderCartPole(state())); }
 
 EnvSpec CartPoleSpec() {
@@ -154,11 +169,13 @@ EnvSpec CartPoleSpec() {
           "cart left or right. Box(4) float32 observations [cart position, cart velocity, pole "
           "angle, pole angular velocity]; Discrete(2) actions push left/right with 10 N (or a "
           "continuous Box(1) force fraction). +1 per step; terminated when |x| > 2.4 or the "
-          "pole tilts past 12 degrees; 500 steps at most. Trajectories match Gymnasium's "
-          "equations for either of its integrators.",
+          "pole tilts past 12 degrees; 500 steps at most. Trajectories follow Gymnasium's "
+          "equations for either of its integrators; with physics \"gymnasium\" they equal "
+          "Gymnasium's bit for bit.",
       .max_episode_steps = 500,
       .reward_threshold = 475.0,
       .render_modes = {"rgb_array"},
+      .render_fps = 50.0,  // 1 / tau, Gymnasium's.
       .kwargs = {{.name = "kinematics_integrator",
                   .type = KwargType::kString,
                   .default_value = Value("euler"),
@@ -175,7 +192,14 @@ EnvSpec CartPoleSpec() {
                   .type = KwargType::kBool,
                   .default_value = Value(false),
                   .description = "Gymnasium 1.0's option: reward 0 per step and -1 on the "
-                                 "terminating step, instead of +1 per step"}},
+                                 "terminating step, instead of +1 per step"},
+                 {.name = "physics",
+                  .type = KwargType::kString,
+                  .default_value = Value("bullet"),
+                  .description = "what steps the cart and pole: \"bullet\" (Bullet's multibody) "
+                                 "or \"gymnasium\" (Gymnasium's own equations in its order of "
+                                 "operations, float64: trajectories equal Gymnasium's bit for bit)",
+                  .choices = {"bullet", "gymnasium"}}},
       // Gymnasium's maybe_parse_reset_bounds.
       .reset_options = {{.name = "low",
                          .type = KwargType::kDouble,
@@ -193,8 +217,10 @@ absl::StatusOr<std::unique_ptr<Env>> MakeCartPole(const Kwargs& kwargs) {
   const CartPoleIntegrator integrator = kwargs.GetString("kinematics_integrator") == "euler"
                                             ? CartPoleIntegrator::kEuler
                                             : CartPoleIntegrator::kSemiImplicitEuler;
-  return std::make_unique<CartPoleEnv>(integrator, kwargs.GetBool("continuous"),
-                                       kwargs.GetBool("sutton_barto_reward"));
+  return std::make_unique<CartPoleEnv>(
+      integrator, kwargs.GetBool("continuous"), kwargs.GetBool("sutton_barto_reward"),
+      kwargs.GetString("physics") == "gymnasium" ? CartPolePhysics::kGymnasium
+                                                 : CartPolePhysics::kBullet);
 }
 
 }  // namespace gymrpc::envs

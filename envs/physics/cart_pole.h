@@ -1,5 +1,5 @@
 // CartPole-v1: Gymnasium's cart-pole (gymnasium/envs/classic_control/cartpole.py, 1.x), with
-// the dynamics computed by Bullet.
+// the dynamics computed by Bullet (or, with physics="gymnasium", by Gymnasium's own equations).
 //
 // ## Description
 // A pole is attached by an un-actuated hinge to a cart that moves along a frictionless track
@@ -16,9 +16,9 @@
 // With `continuous`: Box(-1, 1, (1,), float32), the force 10 N * action.
 //
 // ## Observation space
-// Box(-high, high, (4,), float32) with high = [4.8, float32 max, 0.41887903, float32 max]
-// (Gymnasium 1.0's vector, twice the termination thresholds for the positions; newer Gymnasium
-// sources put infinity for the velocities):
+// Box(-high, high, (4,), float32) with high = [4.8, inf, 0.41887903, inf] (Gymnasium 1.x's
+// vector: twice the termination thresholds for the positions, no bound on the velocities), so
+// the space compares equal to Gymnasium's:
 // [cart position x (m), cart velocity (m/s), pole angle theta (rad from upright, positive with
 // the pole leaning towards +x), pole angular velocity (rad/s)]. Pushing right (+x) makes the
 // pole's angular velocity decrease.
@@ -44,11 +44,17 @@
 //   the velocities before the step, then are written back into Bullet. "semi-implicit euler"
 //   takes Bullet's own step as it is (velocities first, positions with the new velocities),
 //   which is Gymnasium's other option. Bullet takes one internal step of tau per env step, so
-//   trajectories agree with Gymnasium's equations (to about 1e-15 over 50 steps).
+//   trajectories agree with Gymnasium's equations (to about 1e-15 over 50 steps); random-action
+//   episodes end on the same step, but a balancing policy amplifies the last-bit differences
+//   into a different episode after 100-200 steps.
+// - physics (string, "bullet"): "bullet" steps the cart and pole in Bullet as described above;
+//   "gymnasium" evaluates Gymnasium's own equations in its order of operations, in float64
+//   (cart_pole_equations.h), so that trajectories equal Gymnasium's bit for bit for whole
+//   episodes, balanced ones included, with either integrator.
 // - continuous (bool, false): the Box action above instead of Discrete(2).
 // - sutton_barto_reward (bool, false): Gymnasium 1.0's reward of the original paper.
 // Of these only sutton_barto_reward is a gymnasium.make keyword; kinematics_integrator is an
-// attribute of Gymnasium's env, and continuous is ours.
+// attribute of Gymnasium's env, and continuous and physics are ours.
 // Render mode "rgb_array": Gymnasium's 600x400 frame (white background, black track line and
 // cart, brown pole, blue-grey axle; 125 pixels per metre), drawn in cart_pole_render.cc.
 //
@@ -86,9 +92,13 @@ struct CartPoleState {
 
 enum class CartPoleIntegrator { kEuler, kSemiImplicitEuler };
 
+// What computes a step: Bullet's multibody, or Gymnasium's equations as Gymnasium evaluates them.
+enum class CartPolePhysics { kBullet, kGymnasium };
+
 class CartPoleEnv final : public EnvBase {
  public:
-  CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward);
+  CartPoleEnv(CartPoleIntegrator integrator, bool continuous, bool sutton_barto_reward,
+              CartPolePhysics physics = CartPolePhysics::kBullet);
   ~CartPoleEnv() override;
 
   const Space& observation_space() const override { return observation_space_; }
@@ -96,7 +106,7 @@ class CartPoleEnv final : public EnvBase {
   absl::StatusOr<StepResult> Step(const Tensor& action) override;
   absl::StatusOr<RenderFrame> Render() override;
 
-  // The state, read back from Bullet.
+  // The state, read back from Bullet (with Gymnasium's physics, the state it steps).
   CartPoleState state() const;
   // Puts the cart and pole in any state (for tests and planners), as assigning Gymnasium's
   // env.unwrapped.state does.
@@ -105,8 +115,14 @@ class CartPoleEnv final : public EnvBase {
  private:
   absl::Status CheckResetOptions(const Kwargs& options) const override;
   ResetResult StartEpisode(const Kwargs& options) override;
+  // Bullet's step from `before` (the state in Bullet) with `force`, by integrator_; returns
+  // the state after it, written back into Bullet.
+  CartPoleState BulletStep(const CartPoleState& before, double force);
 
   CartPoleIntegrator integrator_;
+  CartPolePhysics physics_;
+  // The state with Gymnasium's physics, which does not use Bullet.
+  CartPoleState gymnasium_state_;
   bool continuous_;
   bool sutton_barto_reward_;
   Space observation_space_;

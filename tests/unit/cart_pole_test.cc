@@ -63,8 +63,9 @@ std::array<double, 4> AsArray(const CartPoleState& s) {
   return {s.x, s.x_dot, s.theta, s.theta_dot};
 }
 
-// Gymnasium's CartPoleEnv.step, transcribed: the closed-form reference the Bullet model is held
-// against.
+// Gymnasium's CartPoleEnv.step, transcribed in its order of operations (np.square(v) is v * v):
+// the closed-form reference the Bullet model is held against, and that physics="gymnasium"
+// equals bit for bit.
 std::array<double, 4> GymnasiumStep(const std::array<double, 4>& state, double force,
                                     bool semi_implicit) {
   const double gravity = 9.8, masscart = 1.0, masspole = 0.1, length = 0.5, tau = 0.02;
@@ -73,9 +74,9 @@ std::array<double, 4> GymnasiumStep(const std::array<double, 4>& state, double f
   auto [x, x_dot, theta, theta_dot] = state;
   const double costheta = std::cos(theta);
   const double sintheta = std::sin(theta);
-  const double temp = (force + polemass_length * theta_dot * theta_dot * sintheta) / total_mass;
+  const double temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
   const double thetaacc = (gravity * sintheta - costheta * temp) /
-                          (length * (4.0 / 3.0 - masspole * costheta * costheta / total_mass));
+                          (length * (4.0 / 3.0 - masspole * (costheta * costheta) / total_mass));
   const double xacc = temp - polemass_length * thetaacc * costheta / total_mass;
   if (!semi_implicit) {
     x = x + tau * x_dot;
@@ -101,17 +102,22 @@ TEST(CartPoleTest, SpecAndSpaces) {
   EXPECT_EQ(spec.max_episode_steps, 500);
   EXPECT_EQ(spec.reward_threshold, 475.0);
   EXPECT_EQ(spec.render_modes, std::vector<std::string>{"rgb_array"});
-  ASSERT_EQ(spec.kwargs.size(), 3u);
+  EXPECT_EQ(spec.render_fps, 50.0);
+  ASSERT_EQ(spec.kwargs.size(), 4u);
   EXPECT_EQ(spec.kwargs[0].name, "kinematics_integrator");
   EXPECT_EQ(spec.kwargs[0].default_value, Value("euler"));
   EXPECT_EQ(spec.kwargs[1].name, "continuous");
   EXPECT_EQ(spec.kwargs[2].name, "sutton_barto_reward");
+  EXPECT_EQ(spec.kwargs[3].name, "physics");
+  EXPECT_EQ(spec.kwargs[3].default_value, Value("bullet"));
+  EXPECT_EQ(spec.kwargs[3].choices, (std::vector<std::string>{"bullet", "gymnasium"}));
 
+  // Gymnasium 1.x's bounds, infinite for the velocities, so the spaces compare equal.
   auto env = MakeEnv();
-  const double f32_max = std::numeric_limits<float>::max();
-  EXPECT_EQ(env->observation_space(),
-            Space::Box({-4.8, -f32_max, -2 * kThetaThreshold, -f32_max},
-                       {4.8, f32_max, 2 * kThetaThreshold, f32_max}, {4}));
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(env->observation_space(), Space::Box({-4.8, -inf, -2 * kThetaThreshold, -inf},
+                                                 {4.8, inf, 2 * kThetaThreshold, inf}, {4}));
+  EXPECT_EQ(env->observation_space().high()[1], std::numeric_limits<float>::infinity());
   EXPECT_EQ(env->observation_space().high()[2], static_cast<float>(0.41887902047863906));
   EXPECT_EQ(env->action_space(), Space::Discrete(2));
   EXPECT_EQ(MakeEnv({{"continuous", true}})->action_space(), Space::Box(-1.0, 1.0, {1}));
@@ -261,6 +267,51 @@ TEST(CartPoleTest, TrajectoriesFollowGymnasiumsEquations) {
               << "\n";
     EXPECT_LT(max_deviation, 1e-6) << integrator;
   }
+}
+
+// A policy that keeps the pole up for whole 500-step episodes: push towards where the pole is
+// falling.
+int64_t Balance(const CartPoleState& s) { return s.theta + 0.5 * s.theta_dot > 0 ? 1 : 0; }
+
+// physics="gymnasium" against the transcription of Gymnasium's step: equal bit for bit, state
+// and observation, over balanced 500-step episodes (where Bullet's rounding would have drifted
+// into another episode) with both integrators.
+TEST(CartPoleTest, GymnasiumPhysicsEqualsGymnasiumsArithmeticBitForBit) {
+  for (const std::string integrator : {"euler", "semi-implicit euler"}) {
+    const bool semi_implicit = integrator != "euler";
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      auto env = MakeEnv({{"kinematics_integrator", integrator}, {"physics", "gymnasium"}});
+      ResetOrDie(*env, seed);
+      std::array<double, 4> reference = AsArray(env->state());
+      int steps = 0;
+      for (bool terminated = false; !terminated && steps < 500; ++steps) {
+        const int64_t action = Balance(env->state());
+        reference = GymnasiumStep(reference, action == 1 ? 10.0 : -10.0, semi_implicit);
+        const StepResult r = StepOrDie(*env, Push(action));
+        ASSERT_EQ(AsArray(env->state()), reference)
+            << integrator << " seed " << seed << " step " << steps;
+        for (int i = 0; i < 4; ++i) {
+          ASSERT_EQ(r.observation.values<float>()[i], static_cast<float>(reference[i]));
+        }
+        terminated = r.terminated;
+        ASSERT_EQ(terminated, GymnasiumTerminated(reference));
+      }
+      EXPECT_EQ(steps, 500) << integrator << " seed " << seed << ": the policy lost the pole";
+    }
+  }
+}
+
+TEST(CartPoleTest, GymnasiumPhysicsRendersAndSetsItsOwnState) {
+  auto env = MakeEnv({{"physics", "gymnasium"}});
+  ResetOrDie(*env, 3);
+  const CartPoleState placed{0.5, -0.1, 0.05, 0.2};
+  env->set_state(placed);
+  EXPECT_EQ(AsArray(env->state()), AsArray(placed));
+  StepOrDie(*env, Push(1));
+  EXPECT_EQ(AsArray(env->state()), GymnasiumStep(AsArray(placed), 10.0, false));
+  absl::StatusOr<RenderFrame> frame = env->Render();
+  ASSERT_TRUE(frame.ok()) << frame.status();
+  EXPECT_EQ(std::get<Tensor>(*frame).shape(), (std::vector<int64_t>{400, 600, 3}));
 }
 
 TEST(CartPoleTest, PushingRightAcceleratesTheCartRightAndThePoleLeft) {
