@@ -38,6 +38,10 @@ struct EnvSpec {
   std::optional<int> max_episode_steps;  // The TimeLimit; nullopt means none.
   std::optional<double> reward_threshold;
   std::vector<std::string> render_modes;  // "ansi", "rgb_array".
+  // Gymnasium's metadata["render_fps"]: frames a second when the frames play in real time (one
+  // a step, so 1 / the step's simulated duration); nullopt for an environment that does not
+  // render.
+  std::optional<double> render_fps;
   std::vector<KwargSpec> kwargs;
   // The options reset() accepts: OrderEnforcing validates them as kwargs are (except that a null
   // is refused rather than defaulted), and the environment reads them with these defaults.

@@ -12,6 +12,7 @@ add_library(gymrpc_envs
   toy_text/grid_world_config.cc
   toy_text/register_toy_text.cc
   toy_text/taxi.cc
+  toy_text/taxi_render.cc
   vector_env.cc
 )
 target_link_libraries(gymrpc_envs PUBLIC gymrpc_common)

@@ -27,15 +27,22 @@ std::optional<absl::string_view> NameOf(absl::string_view id) {
 }  // namespace
 
 absl::Status Registry::Register(EnvSpec spec, EnvFactory factory) {
-  if (!NameOf(spec.id)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("environment id '", spec.id, "' is not of the form Name-vN"));
-  }
   if (spec.render_modes.size() > 1) {
     return absl::InvalidArgumentError(
         absl::StrCat("environment id '", spec.id, "' declares render modes ",
                      absl::StrJoin(spec.render_modes, ", "),
                      ", but an environment is not told which it was made with: declare one"));
+  }
+  return Register(std::move(spec),
+                  [factory = std::move(factory)](const Kwargs& kwargs, const std::string&) {
+                    return factory(kwargs);
+                  });
+}
+
+absl::Status Registry::Register(EnvSpec spec, RenderingEnvFactory factory) {
+  if (!NameOf(spec.id)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("environment id '", spec.id, "' is not of the form Name-vN"));
   }
   const std::string id = spec.id;
   if (!entries_.emplace(id, Entry{std::move(spec), std::move(factory)}).second) {
@@ -84,7 +91,8 @@ absl::StatusOr<std::unique_ptr<Env>> Registry::Make(absl::string_view id, const 
         id, ": max_episode_steps must be a positive number of steps, got ", *max_episode_steps));
   }
   ASSIGN_OR_RETURN(Kwargs parsed, Kwargs::Parse(id, spec->kwargs, kwargs));
-  ASSIGN_OR_RETURN(std::unique_ptr<Env> env, entries_.find(id)->second.factory(parsed));
+  ASSIGN_OR_RETURN(std::unique_ptr<Env> env,
+                   entries_.find(id)->second.factory(parsed, render_mode));
   const std::optional<int> limit = max_episode_steps ? max_episode_steps : spec->max_episode_steps;
   if (limit) env = std::make_unique<TimeLimit>(std::move(env), *limit);
   return std::make_unique<OrderEnforcing>(std::move(env), *spec, render_mode);

@@ -24,12 +24,19 @@ namespace gymrpc::envs {
 // the spec, OrderEnforcing refuses Render without one, and a spec declares at most one, so the
 // environment always draws in that one.
 using EnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(const Kwargs& kwargs)>;
+// The same for an environment that draws in several render modes (Taxi's "ansi" and
+// "rgb_array"): it is told the one it was made with, already checked against the spec ("" for
+// none).
+using RenderingEnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(
+    const Kwargs& kwargs, const std::string& render_mode)>;
 
 class Registry {
  public:
   // AlreadyExists for an id registered twice, InvalidArgument for an id not of the form
   // "Name-vN" or a spec that declares more than one render mode.
   absl::Status Register(EnvSpec spec, EnvFactory factory);
+  // As above, for a factory told its render mode: the spec may declare any number of them.
+  absl::Status Register(EnvSpec spec, RenderingEnvFactory factory);
 
   // Every spec, ordered by id.
   std::vector<const EnvSpec*> List() const;
@@ -47,7 +54,7 @@ class Registry {
  private:
   struct Entry {
     EnvSpec spec;
-    EnvFactory factory;
+    RenderingEnvFactory factory;
   };
   std::map<std::string, Entry, std::less<>> entries_;
 };

@@ -46,6 +46,7 @@ void EnvSpecToProto(const EnvSpec& spec, const Space& observation_space, const S
   if (max_episode_steps) proto->set_max_episode_steps(*max_episode_steps);
   if (spec.reward_threshold) proto->set_reward_threshold(*spec.reward_threshold);
   for (const std::string& mode : spec.render_modes) proto->add_render_modes(mode);
+  if (spec.render_fps) proto->set_render_fps(*spec.render_fps);
   for (const KwargSpec& kwarg : spec.kwargs) KwargSpecToProto(kwarg, proto->add_kwargs());
   proto->set_has_transition_model(has_transition_model);
   for (const KwargSpec& option : spec.reset_options) {

@@ -187,6 +187,7 @@ EnvSpec Spec(bool discrete) {
       .max_episode_steps = kMaxEpisodeSteps,
       .reward_threshold = std::nullopt,
       .render_modes = {"rgb_array"},
+      .render_fps = 10.0,  // One frame per 0.1 s control period.
       .kwargs = ElevatorKwargs(discrete),
       .reset_options = {{.name = "passengers",
                          .type = KwargType::kInt,

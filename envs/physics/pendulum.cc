@@ -123,6 +123,7 @@ EnvSpec PendulumSpec() {
       .max_episode_steps = 200,
       .reward_threshold = std::nullopt,
       .render_modes = {"rgb_array"},
+      .render_fps = 30.0,  // Gymnasium's metadata (1 / dt would be 20).
       .kwargs =
           {
               {.name = "g",

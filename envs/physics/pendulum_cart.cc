@@ -183,6 +183,7 @@ EnvSpec PendulumCartSpec() {
       .max_episode_steps = 1500,
       .reward_threshold = std::nullopt,
       .render_modes = {"rgb_array"},
+      .render_fps = 50.0,  // One frame per 0.02 s control step.
       .kwargs = PendulumCartKwargs(),
       .reset_options =
           {

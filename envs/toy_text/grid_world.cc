@@ -151,6 +151,7 @@ EnvSpec GridWorldSpec() {
       .max_episode_steps = 100,
       .reward_threshold = std::nullopt,
       .render_modes = {"ansi"},
+      .render_fps = 4.0,  // Gymnasium's FrozenLake.
       .kwargs = GridWorldKwargs(),
   };
 }

@@ -9,6 +9,7 @@
 #include "absl/strings/string_view.h"
 #include "envs/render/ansi.h"
 #include "envs/toy_text/categorical_sample.h"
+#include "envs/toy_text/taxi_render.h"
 
 namespace gymrpc::envs {
 namespace {
@@ -19,15 +20,9 @@ constexpr int kMaxRow = 4;
 constexpr int kMaxCol = 4;
 constexpr int kInTaxi = 4;
 constexpr int kPickup = 4;
+constexpr int kSouth = 0;
 constexpr double kFickleProbability = 0.3;
 
-// Gymnasium's MAP. Cell (row, col) is at map[1 + row][2 * col + 1]; the characters at
-// 2 * col and 2 * col + 2 are its west and east sides, ':' where the taxi may pass.
-constexpr std::array<absl::string_view, 7> kMap = {
-    "+---------+", "|R: | : :G|", "| : | : : |", "| : : : : |",
-    "| | : | : |", "|Y| : |B: |", "+---------+",
-};
-constexpr std::array<std::pair<int, int>, 4> kStands = {{{0, 0}, {0, 4}, {4, 0}, {4, 3}}};
 constexpr std::array<absl::string_view, kNumActions> kActionNames = {"South", "North",  "East",
                                                                      "West",  "Pickup", "Dropoff"};
 
@@ -40,14 +35,14 @@ constexpr std::array<std::array<std::pair<int, int>, 3>, 4> kRainyMoves = {{
     {{{0, -1}, {1, 0}, {-1, 0}}},  // West.
 }};
 
-bool IsOpen(int map_row, int map_col) { return kMap[map_row][map_col] == ':'; }
+bool IsOpen(int map_row, int map_col) { return kTaxiMap[map_row][map_col] == ':'; }
 bool CanGoEast(int row, int col) { return IsOpen(1 + row, 2 * col + 2); }
 bool CanGoWest(int row, int col) { return IsOpen(1 + row, 2 * col); }
 
 // The stand (0-3) at the cell, or -1.
 int StandAt(int row, int col) {
   for (int i = 0; i < 4; ++i) {
-    if (kStands[i] == std::pair{row, col}) return i;
+    if (kTaxiStands[i] == std::pair{row, col}) return i;
   }
   return -1;
 }
@@ -147,12 +142,13 @@ std::array<int, 6> TaxiActionMask(int64_t observation) {
           s.passenger == kInTaxi && stand >= 0};
 }
 
-TaxiEnv::TaxiEnv(bool is_rainy, bool fickle_passenger)
+TaxiEnv::TaxiEnv(bool is_rainy, bool fickle_passenger, bool rgb_array)
     : observation_space_(Space::Discrete(kNumStates)),
       action_space_(Space::Discrete(kNumActions)),
       model_(kNumStates, kNumActions),
       initial_distribution_(kNumStates, 0.0),
-      fickle_passenger_(fickle_passenger) {
+      fickle_passenger_(fickle_passenger),
+      rgb_array_(rgb_array) {
   double total = 0.0;
   for (int64_t state = 0; state < kNumStates; ++state) {
     const TaxiState s = DecodeTaxiState(state);
@@ -172,6 +168,7 @@ TaxiEnv::TaxiEnv(bool is_rainy, bool fickle_passenger)
 ResetResult TaxiEnv::StartEpisode(const Kwargs&) {
   state_ = static_cast<int64_t>(CategoricalSample(initial_distribution_, rng()));
   last_action_.reset();
+  facing_ = kSouth;
   // Drawn only when fickle, as Gymnasium's `fickle_passenger and random() < 0.3` short-circuits.
   fickle_step_ = fickle_passenger_ && rng().Uniform() < kFickleProbability;
   return ResetResult{Tensor::Scalar(state_), Info(1.0, state_)};
@@ -182,6 +179,7 @@ absl::StatusOr<StepResult> TaxiEnv::Step(const Tensor& action_tensor) {
   const std::vector<Transition>& outcomes = model_.outcomes(state_, action);
   const Transition& taken = outcomes[CategoricalSample(outcomes, rng())];
   last_action_ = action;
+  if (action < kPickup) facing_ = static_cast<int>(action);
 
   int64_t next = taken.next_state;
   const TaxiState before = DecodeTaxiState(state_);
@@ -203,8 +201,9 @@ absl::StatusOr<StepResult> TaxiEnv::Step(const Tensor& action_tensor) {
 }
 
 absl::StatusOr<RenderFrame> TaxiEnv::Render() {
+  if (rgb_array_) return RenderFrame(RenderTaxiFrame(DecodeTaxiState(state_), facing_));
   std::vector<std::vector<std::string>> out;
-  for (absl::string_view line : kMap) {
+  for (absl::string_view line : kTaxiMap) {
     std::vector<std::string>& row = out.emplace_back();
     for (char c : line) row.emplace_back(1, c);
   }
@@ -213,14 +212,14 @@ absl::StatusOr<RenderFrame> TaxiEnv::Render() {
   // Applied in Gymnasium's order, so cells that coincide nest their escape codes as it does.
   if (s.passenger < kInTaxi) {
     taxi = Colorize(taxi, AnsiColor::kYellow, /*bold=*/false, /*highlight=*/true);
-    const auto [pi, pj] = kStands[s.passenger];
+    const auto [pi, pj] = kTaxiStands[s.passenger];
     std::string& cell = out[1 + pi][2 * pj + 1];
     cell = Colorize(cell, AnsiColor::kBlue, /*bold=*/true);
   } else {
     taxi = Colorize(taxi == " " ? "_" : taxi, AnsiColor::kGreen, /*bold=*/false,
                     /*highlight=*/true);
   }
-  const auto [di, dj] = kStands[s.destination];
+  const auto [di, dj] = kTaxiStands[s.destination];
   std::string& destination = out[1 + di][2 * dj + 1];
   destination = Colorize(destination, AnsiColor::kMagenta);
 
@@ -248,7 +247,8 @@ EnvSpec TaxiSpec() {
           "passenger, as in Dietterich (2000).",
       .max_episode_steps = 200,
       .reward_threshold = 8.0,
-      .render_modes = {"ansi"},
+      .render_modes = {"ansi", "rgb_array"},
+      .render_fps = 4.0,  // Gymnasium's Taxi-v3.
       .kwargs =
           {
               {.name = "is_rainy",
@@ -265,8 +265,10 @@ EnvSpec TaxiSpec() {
   };
 }
 
-absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs) {
-  return std::make_unique<TaxiEnv>(kwargs.GetBool("is_rainy"), kwargs.GetBool("fickle_passenger"));
+absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs,
+                                              const std::string& render_mode) {
+  return std::make_unique<TaxiEnv>(kwargs.GetBool("is_rainy"), kwargs.GetBool("fickle_passenger"),
+                                   render_mode == "rgb_array");
 }
 
 }  // namespace gymrpc::envs

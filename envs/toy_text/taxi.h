@@ -54,8 +54,9 @@
 //   a fickle passenger, on the first step that moves the taxi with them aboard, picks one of
 //   the other three destinations uniformly, once per episode. The change happens outside the
 //   transition model, as in Gymnasium.
-// Render mode "ansi" only: Gymnasium's text frame (taxi yellow, green with '_' when carrying,
-// passenger blue and bold, destination magenta, then the last action).
+// Render modes, as Gymnasium's: "ansi", its text frame (taxi yellow, green with '_' when
+// carrying, passenger blue and bold, destination magenta, then the last action); "rgb_array",
+// its 550x350 picture (taxi_render.h).
 //
 // ## Version history
 // - v3: map correction, cleaner description; action_mask in info (Gymnasium 0.25); is_rainy
@@ -71,9 +72,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "envs/env.h"
 #include "envs/kwargs.h"
 #include "envs/registry.h"
@@ -81,7 +84,18 @@
 namespace gymrpc::envs {
 
 EnvSpec TaxiSpec();
-absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs);
+// `render_mode` is "", "ansi" or "rgb_array" (the registry has checked it).
+absl::StatusOr<std::unique_ptr<Env>> MakeTaxi(const Kwargs& kwargs, const std::string& render_mode);
+
+// Gymnasium's MAP. Cell (row, col) is at map[1 + row][2 * col + 1]; the characters at
+// 2 * col and 2 * col + 2 are its west and east sides, ':' where the taxi may pass.
+inline constexpr std::array<absl::string_view, 7> kTaxiMap = {
+    "+---------+", "|R: | : :G|", "| : | : : |", "| : : : : |",
+    "| | : | : |", "|Y| : |B: |", "+---------+",
+};
+// The (row, col) of the stands R, G, Y and B, in the passenger's and destination's numbering.
+inline constexpr std::array<std::pair<int, int>, 4> kTaxiStands = {
+    {{0, 0}, {0, 4}, {4, 0}, {4, 3}}};
 
 // A decoded observation: taxi row and column (0-4), passenger (0-3 a stand, 4 in the taxi) and
 // destination (0-3).
@@ -102,7 +116,8 @@ std::array<int, 6> TaxiActionMask(int64_t observation);
 
 class TaxiEnv final : public EnvBase {
  public:
-  TaxiEnv(bool is_rainy, bool fickle_passenger);
+  // `rgb_array`: Render draws the picture rather than the text.
+  TaxiEnv(bool is_rainy, bool fickle_passenger, bool rgb_array = false);
 
   const Space& observation_space() const override { return observation_space_; }
   const Space& action_space() const override { return action_space_; }
@@ -124,8 +139,12 @@ class TaxiEnv final : public EnvBase {
   std::vector<double> initial_distribution_;
   bool fickle_passenger_;
   bool fickle_step_ = false;  // Whether this episode's passenger will still change their mind.
+  bool rgb_array_;
   int64_t state_ = 0;
   std::optional<int64_t> last_action_;
+  // The direction the taxi faces in the picture: its last move (0-3), South after reset, as
+  // Gymnasium's taxi_orientation.
+  int facing_ = 0;
 };
 
 }  // namespace gymrpc::envs

@@ -1,5 +1,7 @@
 #include "envs/toy_text/taxi.h"
 
+#include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <set>
@@ -20,7 +22,7 @@ constexpr int kInTaxi = 4;
 std::unique_ptr<TaxiEnv> MakeEnv(const Struct& kwargs = {}) {
   absl::StatusOr<Kwargs> parsed = Kwargs::Parse("Taxi-v3", TaxiSpec().kwargs, kwargs);
   EXPECT_TRUE(parsed.ok()) << parsed.status();
-  absl::StatusOr<std::unique_ptr<Env>> env = MakeTaxi(*parsed);
+  absl::StatusOr<std::unique_ptr<Env>> env = MakeTaxi(*parsed, "ansi");
   EXPECT_TRUE(env.ok()) << env.status();
   EXPECT_NE(dynamic_cast<TaxiEnv*>(env->get()), nullptr);
   return std::unique_ptr<TaxiEnv>(static_cast<TaxiEnv*>(env->release()));
@@ -70,7 +72,8 @@ TEST(TaxiTest, SpecAndSpaces) {
   EXPECT_EQ(spec.id, "Taxi-v3");
   EXPECT_EQ(spec.max_episode_steps, 200);
   EXPECT_EQ(spec.reward_threshold, 8.0);
-  EXPECT_EQ(spec.render_modes, std::vector<std::string>{"ansi"});
+  EXPECT_EQ(spec.render_modes, (std::vector<std::string>{"ansi", "rgb_array"}));
+  EXPECT_EQ(spec.render_fps, 4.0);
   ASSERT_EQ(spec.kwargs.size(), 2u);
   EXPECT_EQ(spec.kwargs[0].name, "is_rainy");
   EXPECT_EQ(spec.kwargs[1].name, "fickle_passenger");
@@ -82,13 +85,13 @@ TEST(TaxiTest, SpecAndSpaces) {
 TEST(TaxiTest, BadRenderModeAndKwargsAreRejected) {
   absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("Taxi-v3", TaxiSpec().kwargs, {});
   ASSERT_TRUE(kwargs.ok());
-  EXPECT_TRUE(MakeTaxi(*kwargs).ok());
-  const absl::Status rgb = MakeRegistered("rgb_array").status();
-  EXPECT_EQ(rgb.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(rgb.message().find("Taxi-v3: render_mode 'rgb_array' is not declared; declared render "
-                               "modes: ansi"),
+  EXPECT_TRUE(MakeTaxi(*kwargs, "").ok());
+  const absl::Status human = MakeRegistered("human").status();
+  EXPECT_EQ(human.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(human.message().find("Taxi-v3: render_mode 'human' is not declared; declared render "
+                                 "modes: ansi, rgb_array"),
             std::string::npos)
-      << rgb;
+      << human;
   std::unique_ptr<Env> no_render = *MakeRegistered();
   ASSERT_TRUE(no_render->Reset(0, {}).ok());
   const absl::Status none = no_render->Render().status();
@@ -391,6 +394,56 @@ TEST(TaxiTest, AnsiRender) {
             "|Y| : |B: |\n"
             "+---------+\n"
             "  (Pickup)\n");
+}
+
+std::array<uint8_t, 3> PixelAt(const Tensor& frame, int x, int y) {
+  const std::vector<uint8_t>& v = frame.values<uint8_t>();
+  const size_t i = (static_cast<size_t>(y) * 550 + static_cast<size_t>(x)) * 3;
+  return {v.at(i), v.at(i + 1), v.at(i + 2)};
+}
+
+// Gymnasium's picture: 550x350, cell (row, col) of the grid at pixel ((2 col + 1) 50, (row + 1)
+// 50), the stands' colours at half strength 10 pixels below their cells.
+TEST(TaxiTest, RgbArrayRender) {
+  absl::StatusOr<std::unique_ptr<Env>> env = MakeRegistered("rgb_array");
+  ASSERT_TRUE(env.ok()) << env.status();
+  ASSERT_TRUE((*env)->Reset(0, {}).ok());  // Taxi at (3, 0), passenger at B, destination Y.
+  absl::StatusOr<RenderFrame> frame = (*env)->Render();
+  ASSERT_TRUE(frame.ok()) << frame.status();
+  const Tensor& picture = std::get<Tensor>(*frame);
+  EXPECT_EQ(picture.dtype(), DType::kUint8);
+  EXPECT_EQ(picture.shape(), (std::vector<int64_t>{350, 550, 3}));
+  const std::array<uint8_t, 3> road{190, 190, 190};
+  EXPECT_EQ(PixelAt(picture, 125, 125), road);  // The map's ':' between cells (1, 0) and (1, 1).
+  // The median of the wall east of (1, 1), the map's '|' at column 4 of row 2.
+  EXPECT_EQ(PixelAt(picture, 225, 125), (std::array<uint8_t, 3>{70, 110, 60}));
+  // R's stand (0, 0) in half red; G's (0, 4) in half green: their lower halves.
+  EXPECT_EQ(PixelAt(picture, 55, 95), (std::array<uint8_t, 3>{222, 95, 95}));
+  EXPECT_EQ(PixelAt(picture, 455, 95), (std::array<uint8_t, 3>{95, 222, 95}));
+  // The taxi at (3, 0): its body, and facing South after reset, the windscreen at the bottom
+  // (beside the roof of the destination below it, drawn over the taxi as Gymnasium's is).
+  EXPECT_EQ(PixelAt(picture, 75, 215), (std::array<uint8_t, 3>{250, 200, 20}));
+  EXPECT_EQ(PixelAt(picture, 65, 234), (std::array<uint8_t, 3>{40, 60, 90}));
+  EXPECT_EQ(PixelAt(picture, 75, 235), (std::array<uint8_t, 3>{90, 30, 20}));
+  // The passenger waits at B (4, 3): their body.
+  EXPECT_EQ(PixelAt(picture, 375, 285), (std::array<uint8_t, 3>{30, 60, 200}));
+
+  // North: the taxi moves to (2, 0) and faces North; its old cell is road again.
+  ASSERT_TRUE((*env)->Step(Tensor::Scalar(kNorth)).ok());
+  const Tensor moved = std::get<Tensor>(*(*env)->Render());
+  EXPECT_EQ(PixelAt(moved, 75, 215), road);
+  EXPECT_EQ(PixelAt(moved, 75, 165), (std::array<uint8_t, 3>{40, 60, 90}));
+  EXPECT_EQ(PixelAt(moved, 75, 185), (std::array<uint8_t, 3>{250, 200, 20}));
+
+  // With the passenger aboard, B's cell shows only its stand colour.
+  absl::StatusOr<Kwargs> kwargs = Kwargs::Parse("Taxi-v3", TaxiSpec().kwargs, {});
+  ASSERT_TRUE(kwargs.ok());
+  std::unique_ptr<Env> raw = *MakeTaxi(*kwargs, "rgb_array");
+  auto& taxi = static_cast<TaxiEnv&>(*raw);
+  ASSERT_TRUE(taxi.Reset(0, {}).ok());
+  taxi.set_state(EncodeTaxiState({0, 2, kInTaxi, 2}));
+  EXPECT_EQ(PixelAt(std::get<Tensor>(*taxi.Render()), 375, 285),
+            (std::array<uint8_t, 3>{95, 95, 222}));
 }
 
 TEST(TaxiTest, ResetRejectsOptions) {
