@@ -33,7 +33,8 @@ add_custom_command(
 # file, which once made an empty gymrpc/__init__.py in its place).
 set(GYMRPC_PYTHON_MODULES
     __init__.py base.py compat.py connection.py errors.py reconnect.py remote_env.py
-    space_proto.py spaces.py spec.py structs.py tensors.py vector_env.py vector_info.py)
+    registration.py space_proto.py spaces.py spec.py structs.py tensors.py transport.py
+    vector_env.py vector_info.py)
 # A module missing from the list would be missing from the package: refuse to configure.
 file(GLOB found RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/gymrpc
      ${CMAKE_CURRENT_SOURCE_DIR}/gymrpc/[a-z_]*.py)

@@ -13,6 +13,10 @@ import enum
 import math
 from typing import Any
 
+import numpy as np
+
+from gymrpc import spaces
+
 
 class AutoresetMode(enum.Enum):
     """What a copy of a vector environment does when its episode ends (Gymnasium 1.1's)."""
@@ -35,10 +39,28 @@ class Env:
     reward_range: tuple[float, float] = (-math.inf, math.inf)
     action_space: Any
     observation_space: Any
+    _np_random: np.random.Generator | None = None
+    _np_random_seed: int | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
-        """Gymnasium seeds `np_random` here; RemoteEnv's generator lives on the server."""
+        """Seeds `np_random` with `seed`, as Gymnasium's Env.reset does."""
+        if seed is not None:
+            self._np_random, self._np_random_seed = spaces.np_random(seed)
         return None
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """Gymnasium's env.np_random: seeded by reset(seed=...), from entropy until then."""
+        if self._np_random is None:
+            self._np_random, self._np_random_seed = spaces.np_random()
+        return self._np_random
+
+    @property
+    def np_random_seed(self) -> int:
+        """The seed np_random was made from."""
+        if self._np_random_seed is None:
+            self._np_random, self._np_random_seed = spaces.np_random()
+        return self._np_random_seed
 
     def step(self, action: Any) -> Any:
         raise NotImplementedError
@@ -72,10 +94,21 @@ class VectorEnv:
     action_space: Any
     single_observation_space: Any
     single_action_space: Any
+    _np_random: np.random.Generator | None = None
+    _np_random_seed: int | None = None
 
     def reset(self, *, seed: Any = None, options: dict[str, Any] | None = None) -> Any:
-        """Gymnasium seeds `np_random` here; the copies' generators live on the server."""
+        """Seeds `np_random` with an int `seed`, as Gymnasium's VectorEnv.reset does."""
+        if seed is not None and not isinstance(seed, (list, tuple)):
+            self._np_random, self._np_random_seed = spaces.np_random(seed)
         return None
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """Gymnasium's envs.np_random: seeded by reset(seed=int), from entropy until then."""
+        if self._np_random is None:
+            self._np_random, self._np_random_seed = spaces.np_random()
+        return self._np_random
 
     def step(self, actions: Any) -> Any:
         raise NotImplementedError

@@ -5,10 +5,22 @@ client's side of the contract lives, once: every call gets the same timeout (so 
 fails the call instead of hanging the trainer), carries the bearer token when there is one, and
 turns a grpc.RpcError into a gymrpc.Error that names the call, the server and the fix. Many
 environments may share one Connection (one channel, one TCP connection).
+
+Per process: the channel is made at the first call of each process, so that a Connection (or an
+environment holding one) inherited through fork() never uses the parent's channel, whose socket
+and gRPC state the child shares with the parent. (gRPC's own poller is the other half of fork
+safety: see gymrpc/__init__.py.) A Connection also pickles as its settings, for spawned workers.
+
+Leases (EnvService.Lease): each process's channel holds one lease, opened with its first Make;
+the environments made through the Connection are bound to it, so the server closes them as soon
+as this process's connection goes away, however the process ends (exit, crash, SIGKILL), rather
+than after its idle timeout.
 """
 
 from __future__ import annotations
 
+import os
+import threading
 from typing import Any
 
 import grpc
@@ -20,6 +32,10 @@ from gymrpc.v1 import env_service_pb2, env_service_pb2_grpc
 DEFAULT_TARGET = "127.0.0.1:50051"
 DEFAULT_TIMEOUT_SECONDS = 10.0
 
+# Channels inherited from a parent process: never used nor closed in the child (their socket is
+# the parent's too), only kept so that they are not destroyed either.
+_INHERITED_CHANNELS: list[Any] = []
+
 
 def _pem(value: bytes | str | None, name: str) -> bytes | None:
     """PEM contents as bytes, as grpc wants them (a str is encoded)."""
@@ -28,6 +44,17 @@ def _pem(value: bytes | str | None, name: str) -> bytes | None:
     if isinstance(value, str):
         return value.encode()
     raise TypeError(f"{name} is the PEM text (bytes or str), not a {type(value).__name__}")
+
+
+class _Lease:
+    """An open Lease call of one process and its id."""
+
+    def __init__(self, call: Any, lease_id: str):
+        self.call = call
+        self.id = lease_id
+
+    def ended(self) -> bool:
+        return self.call.done()
 
 
 class Connection:
@@ -44,13 +71,16 @@ class Connection:
         tls: True speaks TLS trusting the system's CAs when root_certificates is not given;
             None (the default) speaks TLS exactly when root_certificates is given.
         timeout: the deadline of each call in seconds, from when it starts.
+        lease: bind the environments made through this connection to its lease, so that the
+            server closes them when this process's connection ends. False leaves them to Close
+            and the server's idle timeout (for environments another process goes on using).
     """
 
     def __init__(self, target: str = DEFAULT_TARGET, *, token: str | None = None,
                  root_certificates: bytes | str | None = None,
                  certificate_chain: bytes | str | None = None,
                  private_key: bytes | str | None = None, tls: bool | None = None,
-                 timeout: float = DEFAULT_TIMEOUT_SECONDS):
+                 timeout: float = DEFAULT_TIMEOUT_SECONDS, lease: bool = True):
         if not isinstance(target, str) or not target:
             raise ValueError(f"target is the server's host:port, not {target!r}")
         if timeout is None or not timeout > 0:
@@ -67,37 +97,129 @@ class Connection:
         self.target = target
         self.timeout = float(timeout)
         self.tls = tls
+        # The arguments again, as given: what pickling and an environment's spec carry.
+        self.options: dict[str, Any] = {
+            name: value for name, value in (
+                ("token", token), ("root_certificates", root_certificates),
+                ("certificate_chain", certificate_chain), ("private_key", private_key),
+                ("tls", True if tls and root_certificates is None else None),
+                ("timeout", self.timeout if self.timeout != DEFAULT_TIMEOUT_SECONDS else None),
+                ("lease", None if lease else False)) if value is not None}
+        self._credentials = (grpc.ssl_channel_credentials(
+            root_certificates=_pem(root_certificates, "root_certificates"),
+            private_key=_pem(private_key, "private_key"),
+            certificate_chain=_pem(certificate_chain, "certificate_chain")) if tls else None)
         self._metadata = (("authorization", f"Bearer {token.strip()}"),) if token else ()
-        if tls:
-            credentials = grpc.ssl_channel_credentials(
-                root_certificates=_pem(root_certificates, "root_certificates"),
-                private_key=_pem(private_key, "private_key"),
-                certificate_chain=_pem(certificate_chain, "certificate_chain"))
-            self._channel = grpc.secure_channel(target, credentials)
-        else:
-            self._channel = grpc.insecure_channel(target)
-        self._stub = env_service_pb2_grpc.EnvServiceStub(self._channel)
+        self._use_lease = lease
+        self._lock = threading.Lock()
+        self._pid: int | None = None  # the process the channel below was made in
+        self._channel: Any = None
+        self._stub: Any = None
+        self._lease: _Lease | None = None
+        self._leases_unsupported = False
         self._closed = False
 
-    def call(self, method: str, request: Any, description: str | None = None) -> Any:
+    @property
+    def metadata(self) -> tuple[tuple[str, str], ...]:
+        """The metadata every call carries (the bearer token, when there is one)."""
+        return self._metadata
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def stub(self) -> env_service_pb2_grpc.EnvServiceStub:
+        """This process's stub, on a channel made at its first use in the process."""
+        if self._pid != os.getpid():
+            self._open_channel()
+        return self._stub
+
+    def _open_channel(self) -> None:
+        with self._lock:
+            pid = os.getpid()
+            if self._pid == pid:
+                return
+            if self._channel is not None:
+                # Made before a fork, in the parent: its socket is the parent's too.
+                _INHERITED_CHANNELS.append(self._channel)
+            if self._credentials is not None:
+                self._channel = grpc.secure_channel(self.target, self._credentials)
+            else:
+                self._channel = grpc.insecure_channel(self.target)
+            self._stub = env_service_pb2_grpc.EnvServiceStub(self._channel)
+            self._lease = None
+            self._pid = pid
+
+    def error(self, code: grpc.StatusCode, details: str, description: str) -> errors.Error:
+        """The exception for `description` (e.g. "Step on Taxi-v3") failing with code and
+        details on this connection."""
+        return errors.make_error(code, details, description, self.target, self.timeout)
+
+    def call(self, method: str, request: Any, description: str | None = None,
+             timeout: float | None = None) -> Any:
         """Calls RPC `method` with `request`; `description` ("Step on Taxi-v3") names it in
-        errors.
+        errors; `timeout` replaces the connection's for this call.
 
         Raises gymrpc.Error (the subclass for the status code) when the call fails.
         """
         description = description or method
         if self._closed:
-            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
-                                    "this client closed the connection", description,
-                                    self.target, self.timeout)
+            raise self.error(grpc.StatusCode.FAILED_PRECONDITION,
+                             "this client closed the connection", description)
         try:
-            return getattr(self._stub, method)(request, timeout=self.timeout,
-                                               metadata=self._metadata)
+            return getattr(self.stub(), method)(request, timeout=timeout or self.timeout,
+                                                metadata=self._metadata)
         except grpc.RpcError as error:
             raise errors.from_rpc_error(error, description, self.target, self.timeout) from None
 
+    def make(self, request: env_service_pb2.MakeRequest, description: str) -> Any:
+        """Calls Make with `request`, bound to this process's lease (opened now if needed).
+
+        A lease that ended since it was last looked at (a server restart) is replaced once.
+        """
+        request.lease_id = self.lease_id(description)
+        try:
+            return self.call("Make", request, description)
+        except errors.NotFoundError as error:
+            if not request.lease_id or "lease" not in error.details:
+                raise
+        self._lease = None
+        request.lease_id = self.lease_id(description)
+        return self.call("Make", request, description)
+
+    def lease_id(self, description: str = "Lease") -> str:
+        """This process's lease on the server, opened at its first use; "" without one (lease
+        False, or a server that predates leases)."""
+        if not self._use_lease or self._leases_unsupported:
+            return ""
+        stub = self.stub()
+        lease = self._lease
+        if lease is not None and not lease.ended():
+            return lease.id
+        call = stub.Lease(env_service_pb2.LeaseRequest(), metadata=self._metadata)
+        # The call lives on without a deadline; only its answer must come in time.
+        timer = threading.Timer(self.timeout, call.cancel)
+        timer.daemon = True
+        timer.start()
+        try:
+            answer = next(call)
+        except grpc.RpcError as error:
+            if error.code() == grpc.StatusCode.UNIMPLEMENTED:
+                self._leases_unsupported = True
+                return ""
+            if error.code() == grpc.StatusCode.CANCELLED and not timer.is_alive():
+                raise self.error(grpc.StatusCode.DEADLINE_EXCEEDED,
+                                 "the server opened no lease in time", description) from None
+            raise errors.from_rpc_error(error, f"Lease for {description}", self.target,
+                                        self.timeout) from None
+        finally:
+            timer.cancel()
+        self._lease = _Lease(call, answer.lease_id)
+        return answer.lease_id
+
     def wait_for_ready(self, seconds: float) -> bool:
         """Waits up to `seconds` for the channel to connect (it tries at once); whether it did."""
+        self.stub()
         try:
             grpc.channel_ready_future(self._channel).result(timeout=max(seconds, 0.0))
             return True
@@ -110,9 +232,14 @@ class Connection:
         return [EnvSpec.from_proto(spec) for spec in response.envs]
 
     def close(self) -> None:
-        """Closes the channel; environments still open on it can no longer be reached."""
-        if not self._closed:
-            self._closed = True
+        """Closes the channel (and so this process's lease: the server closes the environments
+        made with it); environments still open on it can no longer be reached."""
+        if self._closed:
+            return
+        self._closed = True
+        if self._pid == os.getpid():
+            if self._lease is not None:
+                self._lease.call.cancel()
             self._channel.close()
 
     def __enter__(self) -> Connection:
@@ -121,9 +248,17 @@ class Connection:
     def __exit__(self, *exc_info: Any) -> None:
         self.close()
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Its settings travel, not its channel: the new process makes its own at first use.
+        return (_connection_from_options, (self.target, self.options))
+
     def __repr__(self) -> str:
         return (f"Connection({self.target!r}, tls={self.tls}, token={bool(self._metadata)}, "
                 f"timeout={self.timeout:g})")
+
+
+def _connection_from_options(target: str, options: dict[str, Any]) -> Connection:
+    return Connection(target, **options)
 
 
 def read_token_file(path: str) -> str:

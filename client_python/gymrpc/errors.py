@@ -2,7 +2,9 @@
 
 A failed call raises `Error` (or the subclass for its status code), which keeps the code and the
 server's message, so code can branch on `error.code` as a C++ caller branches on a Status, and
-a person reading the traceback sees what was called, on which server, and what to do next.
+a person reading the traceback sees what was called, on which server, and what to do next. An
+Error pickles with its code, details and message, so one raised in a worker process (an
+AsyncVectorEnv's, a SubprocVecEnv's) reaches the parent as the same exception.
 """
 
 from __future__ import annotations
@@ -23,6 +25,10 @@ class Error(Exception):
         super().__init__(message if message is not None else f"{code.name}: {details}")
         self.code = code
         self.details = details
+
+    def __reduce__(self) -> tuple:
+        # Exception's own reduction passes only self.args (the message) to __init__.
+        return (type(self), (self.code, self.details, str(self)))
 
 
 class NotFoundError(Error):
@@ -90,6 +96,14 @@ def make_error(code: grpc.StatusCode, details: str, call: str, target: str,
     """Returns the exception for `call` (e.g. "Step on Taxi-v3") failing with code and details."""
     message = f"{call} at {target} failed: {code.name}: {details}{_hint(code, target, timeout)}"
     return _CLASSES.get(code, Error)(code, details, message)
+
+
+_CODES = {code.value[0]: code for code in grpc.StatusCode}
+
+
+def code_from_number(number: int) -> grpc.StatusCode:
+    """The grpc.StatusCode of a status code's number (google.rpc.Code), UNKNOWN if none."""
+    return _CODES.get(number, grpc.StatusCode.UNKNOWN)
 
 
 def from_rpc_error(error: grpc.RpcError, call: str, target: str, timeout: float) -> Error:

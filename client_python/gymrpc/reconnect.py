@@ -33,7 +33,8 @@ def remake(connection: Connection, old_handle: str, request: Any, description: s
 
     Each attempt first closes `old_handle` until the server has answered for it (a server that
     did not restart still holds the old environment, which would count against its limits; a
-    restarted one answers NOT_FOUND), then makes the environment. UNAVAILABLE and
+    restarted one answers NOT_FOUND), then makes the environment, bound to the connection's
+    lease (a new one after a restart). UNAVAILABLE and
     DEADLINE_EXCEEDED are tried again after the next wait, which ends early once the channel
     connects; any other error (a server that refuses the environment) is raised as it is.
     DeadlineExceededError, naming the last failure, once `timeout` seconds have passed.
@@ -52,7 +53,7 @@ def remake(connection: Connection, old_handle: str, request: Any, description: s
                 except errors.NotFoundError:
                     pass
                 released = True
-            return connection.call("Make", request, description)
+            return connection.make(request, description)
         except _SERVER_AWAY as error:
             last = error
         left = deadline - time.monotonic()

@@ -7,14 +7,23 @@
     env.close()
 
 It is a gymnasium.Env whenever gymnasium is importable (see compat.py), so Gymnasium's
-wrappers, Stable-Baselines3 and CleanRL take it as they take a local environment. Every call is
-one unary RPC with a deadline; a failed call raises gymrpc.Error with the server's status code
-and message, and changes nothing on the server. After the server went away (a restart),
-reconnect() makes the environment again.
+wrappers, Stable-Baselines3 and CleanRL take it as they take a local environment, and its
+`spec` is then a gymnasium EnvSpec that gymnasium.make remakes it from. Reset, step and render
+travel on a Session stream (transport.py; streaming=False for unary calls), every request with a
+deadline; a failed call raises gymrpc.Error with the server's status code and message, and
+changes nothing on the server. After the server went away (a restart), reconnect() makes the
+environment again.
+
+The environment is closed on the server by close(), and also when the object is garbage
+collected or the interpreter exits without close(), and by the server itself when this
+process's connection ends (its lease, connection.py), so that a script that raises, is
+interrupted or killed leaves nothing behind.
 """
 
 from __future__ import annotations
 
+import os
+import weakref
 from collections.abc import Mapping
 from typing import Any
 
@@ -23,8 +32,20 @@ import numpy as np
 
 from gymrpc import compat, errors, reconnect, space_proto, structs, tensors
 from gymrpc.connection import DEFAULT_TARGET, Connection
-from gymrpc.spec import EnvSpec
+from gymrpc.spec import EnvSpec, gymnasium_spec
+from gymrpc.transport import make_transport
 from gymrpc.v1 import env_service_pb2
+
+# The wire's max_episode_steps (an int32) at its largest: no time limit in practice, for
+# max_episode_steps=-1, when the caller's own TimeLimit is to truncate.
+NO_TIME_LIMIT = 2**31 - 1
+
+# How long a close at garbage collection or exit waits for the server: it must not hold up an
+# exit when the server is gone (the lease and the idle timeout still free the environment).
+_RELEASE_TIMEOUT_SECONDS = 1.0
+
+# The RPC each kind of request stands for, as errors name the call.
+_CALL_NAMES = {"reset": "Reset", "step": "Step", "render": "Render"}
 
 
 def connect(target: str | Connection, connection_options: Mapping[str, Any]) -> tuple[
@@ -51,8 +72,29 @@ def check_seed(seed: Any) -> int | None:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise TypeError(f"a seed is an int or None, not {type(seed).__name__}")
     if not 0 <= int(seed) < 2**64:
-        raise ValueError(f"a seed is in [0, 2**64), not {seed}")
+        raise ValueError(f"a seed is in [0, 2**64), the wire's uint64 (ResetRequest.seed), "
+                         f"not {seed}")
     return int(seed)
+
+
+def entropy_seed() -> int:
+    """A seed from the operating system's entropy, within the wire's 64 bits."""
+    return int(np.random.SeedSequence().generate_state(1, np.uint64)[0])
+
+
+def wire_time_limit(max_episode_steps: int | None) -> int | None:
+    """MakeRequest.max_episode_steps for the argument: -1 is no limit (Gymnasium's -1)."""
+    if max_episode_steps is None:
+        return None
+    if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps,
+                                                             (int, np.integer)):
+        raise TypeError(f"max_episode_steps is an int, not {type(max_episode_steps).__name__}")
+    if max_episode_steps == -1:
+        return NO_TIME_LIMIT
+    if not 0 < max_episode_steps <= NO_TIME_LIMIT:
+        raise ValueError(f"max_episode_steps is a number of steps >= 1, or -1 for none, not "
+                         f"{max_episode_steps}")
+    return int(max_episode_steps)
 
 
 def make_kwargs(env_kwargs: Mapping[str, Any] | None, kwargs: Mapping[str, Any]) -> dict:
@@ -66,6 +108,50 @@ def make_kwargs(env_kwargs: Mapping[str, Any] | None, kwargs: Mapping[str, Any])
     return merged
 
 
+class Release:
+    """What closing an environment needs, apart from the environment: a finalizer holds it, so
+    it must not hold the environment itself (which could then never be collected)."""
+
+    def __init__(self, connection: Connection, owns_connection: bool, name: str):
+        self.connection = connection
+        self.owns_connection = owns_connection
+        self.name = name
+        self.handle = ""
+        self.transport: Any = None
+        self.pid = os.getpid()
+        self.done = False
+
+    def __call__(self, quietly: bool = True) -> None:
+        """Closes the environment (its stream, then the handle, then an owned connection),
+        once.
+
+        `quietly` (garbage collection, exit): with a short deadline, and no error raised. A
+        process forked after the environment was made leaves it alone: it is its parent's.
+        """
+        if self.done or os.getpid() != self.pid:
+            return
+        self.done = True
+        try:
+            if self.transport is not None:
+                self.transport.close()
+            if self.handle:
+                try:
+                    self.connection.call("Close",
+                                         env_service_pb2.CloseRequest(handle=self.handle),
+                                         f"Close on {self.name}",
+                                         timeout=_RELEASE_TIMEOUT_SECONDS if quietly else None)
+                except (errors.NotFoundError, errors.UnavailableError):
+                    # Nothing left to close: a restarted server forgot the environment, and a
+                    # vanished one's lease and idle timeout reap it.
+                    pass
+                except errors.Error:
+                    if not quietly:
+                        raise
+        finally:
+            if self.owns_connection:
+                self.connection.close()
+
+
 class RemoteEnv(compat.Env):
     """An environment made on a gymrpc-server (gymnasium.make(env_id, ...) over the wire).
 
@@ -74,50 +160,74 @@ class RemoteEnv(compat.Env):
             message lists the registered versions.
         target: the server's host:port, or a Connection to share with other environments.
         render_mode: one of the spec's render modes ("ansi", "rgb_array"), or None.
-        max_episode_steps: overrides the spec's time limit (truncation) when given.
+        max_episode_steps: overrides the spec's time limit (truncation) when given; -1 lifts it
+            (for a TimeLimit of the caller's own, as gymnasium.make's with this id adds).
         env_kwargs: kwargs of the environment, for names that clash with this signature's.
-        token, root_certificates, certificate_chain, private_key, tls, timeout: as for
+        streaming: reset, step and render on a Session stream (fastest); False: unary calls.
+        clip_actions: clip Box actions into the action space before they are sent, as
+            Gymnasium's Pendulum does inside; by default the server refuses them with
+            InvalidArgumentError.
+        token, root_certificates, certificate_chain, private_key, tls, timeout, lease: as for
             Connection; only with a host:port target.
-        **kwargs: the environment's kwargs (ListEnvs / `spec.accepted_kwargs` lists them).
+        **kwargs: the environment's kwargs (ListEnvs / `remote_spec.accepted_kwargs` lists them).
     """
 
     def __init__(self, env_id: str, target: str | Connection = DEFAULT_TARGET, *,
                  render_mode: str | None = None, max_episode_steps: int | None = None,
-                 env_kwargs: Mapping[str, Any] | None = None, token: str | None = None,
+                 env_kwargs: Mapping[str, Any] | None = None, streaming: bool = True,
+                 clip_actions: bool = False, token: str | None = None,
                  root_certificates: bytes | str | None = None,
                  certificate_chain: bytes | str | None = None,
                  private_key: bytes | str | None = None, tls: bool | None = None,
-                 timeout: float | None = None, **kwargs: Any):
+                 timeout: float | None = None, lease: bool | None = None, **kwargs: Any):
         kwargs = make_kwargs(env_kwargs, kwargs)
         self._closed = True  # until the environment exists, so close() has nothing to do
-        self._connection, self._owns_connection = connect(target, {
+        self._connection, owns_connection = connect(target, {
             "token": token, "root_certificates": root_certificates,
             "certificate_chain": certificate_chain, "private_key": private_key, "tls": tls,
-            "timeout": timeout})
+            "timeout": timeout, "lease": lease})
+        self._release = Release(self._connection, owns_connection, env_id)
+        self._finalizer = weakref.finalize(self, self._release)
+        request = env_service_pb2.MakeRequest(env_id=env_id, render_mode=render_mode or "",
+                                              kwargs=structs.to_struct(kwargs))
+        limit = wire_time_limit(max_episode_steps)
+        if limit is not None:
+            request.max_episode_steps = limit
+        self._make_request = request  # what reconnect() sends again
         try:
-            request = env_service_pb2.MakeRequest(env_id=env_id, render_mode=render_mode or "",
-                                                  kwargs=structs.to_struct(kwargs))
-            if max_episode_steps is not None:
-                request.max_episode_steps = max_episode_steps
-            self._make_request = request  # what reconnect() sends again
-            made = self._connection.call("Make", request, f"Make({env_id!r})")
+            made = self._connection.make(request, f"Make({env_id!r})")
         except BaseException:
-            self._close_connection()
+            self._finalizer()  # closes an owned connection now, not at garbage collection
             raise
-        self._handle = made.handle
+        self._handle = self._release.handle = made.handle
         self._closed = False
+        self._transport = self._release.transport = make_transport(self._connection, streaming)
         self._transition_model: dict[int, dict[int, list[tuple]]] | None = None
+        self._streaming = streaming
+        self._seeded = False
         try:
-            self.spec = EnvSpec.from_proto(made.spec, kwargs)
+            self.remote_spec = EnvSpec.from_proto(made.spec, kwargs)
             self.observation_space = space_proto.space_from_proto(made.spec.observation_space,
                                                                   compat.spaces)
             self.action_space = space_proto.space_from_proto(made.spec.action_space,
                                                              compat.spaces)
+            self._observation_from_tensor = space_proto.observation_reader(
+                self.observation_space, compat.spaces)
+            self._action_to_tensor = space_proto.action_writer(self.action_space,
+                                                                 compat.spaces, clip_actions)
         except BaseException:
             self.close()
             raise
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(made.spec.render_modes)}
+        if made.spec.HasField("render_fps"):
+            self.metadata["render_fps"] = made.spec.render_fps
+        make_options = {name: value for name, value in (
+            ("render_mode", render_mode), ("streaming", None if streaming else False),
+            ("clip_actions", clip_actions or None)) if value is not None}
+        self.spec = (gymnasium_spec(self.remote_spec, self._connection, make_options)
+                     if compat.GYMNASIUM else self.remote_spec)
+        self._name = self.remote_spec.id
 
     # Gymnasium's API.
 
@@ -125,32 +235,38 @@ class RemoteEnv(compat.Env):
               options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         """Starts an episode: the same seed gives the same episode, bit for bit.
 
-        Without a seed, the environment's generator goes on (seeded from entropy until the
-        first seed). `options` are the environment's reset options.
+        Without a seed, the environment's generator goes on; the first reset without one picks
+        a seed from entropy. Either way the seed is also np_random's (Gymnasium's
+        env.np_random, seeded as Gymnasium seeds it), so env.np_random_seed replays the
+        episode. `options` are the environment's reset options.
         """
         seed = check_seed(seed)
-        # gymnasium.Env.reset seeds self.np_random; the environment's own generator is the
-        # server's.
+        if seed is None and not self._seeded:
+            seed = entropy_seed()
+        self._seeded = True
+        # Gymnasium's Env.reset seeds self.np_random; the environment's own generator, started
+        # from the same seed, is the server's.
         super().reset(seed=seed)
-        request = env_service_pb2.ResetRequest(handle=self._handle,
-                                               options=structs.to_struct(options, "options"))
+        request = env_service_pb2.ResetRequest(handle=self._handle)
+        if options:
+            request.options.CopyFrom(structs.to_struct(options, "options"))
         if seed is not None:
             request.seed = seed
-        response = self._call("Reset", request)
-        return (space_proto.observation_from_tensor(response.observation),
+        response = self._call("reset", request)
+        return (self._observation_from_tensor(response.observation),
                 structs.info_from_struct(response.info))
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         """Takes `action`: (observation, reward, terminated, truncated, info).
 
-        An action outside the action space raises InvalidArgumentError and changes nothing;
-        stepping an ended episode raises FailedPreconditionError until reset.
+        An action outside the action space raises InvalidArgumentError and changes nothing
+        (unless made with clip_actions); stepping an ended episode raises
+        FailedPreconditionError until reset.
         """
-        request = env_service_pb2.StepRequest(
-            handle=self._handle,
-            action=space_proto.element_to_tensor(self.action_space, action, compat.spaces))
-        response = self._call("Step", request)
-        return (space_proto.observation_from_tensor(response.observation), response.reward,
+        request = env_service_pb2.StepRequest(handle=self._handle,
+                                              action=self._action_to_tensor(action))
+        response = self._call("step", request)
+        return (self._observation_from_tensor(response.observation), response.reward,
                 response.terminated, response.truncated,
                 structs.info_from_struct(response.info))
 
@@ -159,7 +275,7 @@ class RemoteEnv(compat.Env):
         "ansi", None for an environment made without a render mode."""
         if self.render_mode is None:
             return None
-        response = self._call("Render", env_service_pb2.RenderRequest(handle=self._handle))
+        response = self._call("render", env_service_pb2.RenderRequest(handle=self._handle))
         if response.WhichOneof("frame") == "rgb_array":
             return tensors.to_numpy(response.rgb_array)
         return response.ansi
@@ -173,15 +289,8 @@ class RemoteEnv(compat.Env):
         if self._closed:
             return
         self._closed = True
-        try:
-            self._connection.call("Close", env_service_pb2.CloseRequest(handle=self._handle),
-                                  f"Close on {self.spec.id if self.spec else 'the environment'}")
-        except (errors.NotFoundError, errors.UnavailableError):
-            # Nothing left to close: a restarted server forgot the environment, and a vanished
-            # one's idle timeout reaps it.
-            pass
-        finally:
-            self._close_connection()
+        self._finalizer.detach()
+        self._release(quietly=False)  # nothing, if exit or the collector released it already
 
     def __enter__(self) -> RemoteEnv:
         return self
@@ -190,14 +299,22 @@ class RemoteEnv(compat.Env):
         self.close()
         return False
 
+    def __reduce_ex__(self, protocol: Any) -> Any:
+        raise TypeError(
+            f"a RemoteEnv ({self._name!r}) cannot be pickled or copied: it is a handle on an "
+            f"environment that lives in the server at {self._connection.target}, whose episode "
+            "cannot travel. Pass a function that makes one instead (lambda: "
+            "gymrpc.make(...)), which is what AsyncVectorEnv and SubprocVecEnv take, or "
+            "gymnasium.make(env.spec) for a new copy")
+
     @property
     def P(self) -> dict[int, dict[int, list[tuple[float, int, float, bool]]]]:
         """Gymnasium's env.unwrapped.P: P[state][action] is the list of (probability,
         next_state, reward, terminated), fetched once, for environments whose spec has
         has_transition_model (FailedPreconditionError for the others)."""
         if self._transition_model is None:
-            response = self._call("GetTransitionModel",
-                                  env_service_pb2.GetTransitionModelRequest(handle=self._handle))
+            response = self._unary("GetTransitionModel",
+                                   env_service_pb2.GetTransitionModelRequest(handle=self._handle))
             model: dict[int, dict[int, list[tuple]]] = {
                 state: {action: [] for action in range(response.num_actions)}
                 for state in range(response.num_states)}
@@ -219,14 +336,15 @@ class RemoteEnv(compat.Env):
         answer in time, and the server's error when it refuses the environment.
         """
         if self._closed:
-            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
-                                    "this client closed the environment; make a new one",
-                                    f"reconnect of {self.spec.id}", self._connection.target,
-                                    self._connection.timeout)
+            raise self._connection.error(grpc.StatusCode.FAILED_PRECONDITION,
+                                         "this client closed the environment; make a new one",
+                                         f"reconnect of {self._name}")
+        self._transport.close()
         made = reconnect.remake(self._connection, self._handle, self._make_request,
-                                f"Make({self.spec.id!r}) again", timeout)
-        self._handle = made.handle
+                                f"Make({self._name!r}) again", timeout)
+        self._handle = self._release.handle = made.handle
         self._transition_model = None
+        self._seeded = False
 
     @property
     def handle(self) -> str:
@@ -239,26 +357,35 @@ class RemoteEnv(compat.Env):
         return self._connection
 
     @property
+    def streaming(self) -> bool:
+        """Whether reset, step and render travel on a Session stream."""
+        return self._streaming
+
+    @property
     def closed(self) -> bool:
         return self._closed
 
-    def _call(self, method: str, request: Any) -> Any:
+    def _call(self, kind: str, request: Any) -> Any:
         if self._closed:
-            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
-                                    "this client closed the environment; make a new one",
-                                    f"{method} on {self.spec.id}", self._connection.target,
-                                    self._connection.timeout)
-        return self._connection.call(method, request, f"{method} on {self.spec.id}")
+            raise self._closed_error(_CALL_NAMES[kind])
+        return self._transport.call(kind, request, f"{_CALL_NAMES[kind]} on {self._name}")
 
-    def _close_connection(self) -> None:
-        if self._owns_connection:
-            self._connection.close()
+    def _unary(self, method: str, request: Any) -> Any:
+        if self._closed:
+            raise self._closed_error(method)
+        return self._connection.call(method, request, f"{method} on {self._name}")
+
+    def _closed_error(self, call: str) -> errors.Error:
+        return self._connection.error(grpc.StatusCode.FAILED_PRECONDITION,
+                                      "this client closed the environment; make a new one",
+                                      f"{call} on {self._name}")
 
 
 def make(env_id: str, target: str | Connection = DEFAULT_TARGET, **kwargs: Any) -> RemoteEnv:
     """gymnasium.make over the wire: RemoteEnv(env_id, target, **kwargs).
 
-    `kwargs` are RemoteEnv's: render_mode, max_episode_steps, env_kwargs, the connection's
-    options (token, certificates, tls, timeout) and the environment's kwargs.
+    `kwargs` are RemoteEnv's: render_mode, max_episode_steps, env_kwargs, streaming,
+    clip_actions, the connection's options (token, certificates, tls, timeout, lease) and the
+    environment's kwargs.
     """
     return RemoteEnv(env_id, target, **kwargs)

@@ -10,6 +10,8 @@ as Gymnasium's `contains` would refuse it.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from types import ModuleType
 from typing import Any
 
@@ -84,10 +86,63 @@ def element_to_tensor(space: Any, element: Any, spaces: ModuleType) -> tensor_pb
 
 
 def observation_from_tensor(tensor: tensor_pb2.Tensor) -> Any:
-    """An observation as Gymnasium's environments return it.
-
-    An array of its shape, and a numpy scalar for a scalar (np.int64 for Discrete, as
-    Discrete.sample returns: hashable, so it can key a dict-based Q table, and an index).
-    """
+    """An observation as an array of its shape, or a numpy scalar for a scalar (the reader
+    observation_reader makes for a Discrete space turns that into an int)."""
     array = tensors.to_numpy(tensor)
     return array[()] if array.ndim == 0 else array
+
+
+def observation_reader(space: Any, spaces: ModuleType) -> Callable[[tensor_pb2.Tensor], Any]:
+    """The function that turns an observation tensor of `space` into what Gymnasium's
+    environments return, made once per environment so each step reads with no dispatch.
+
+    Discrete: a Python int, as Gymnasium's toy-text environments return (Taxi's `int(s)`). Box
+    of float32: a writable float32 array of the space's shape. Anything else, and a tensor
+    other than the space's (which only a broken server sends), goes through
+    observation_from_tensor, which checks it.
+    """
+    if isinstance(space, spaces.Discrete):
+        def read_discrete(tensor: tensor_pb2.Tensor) -> Any:
+            if tensor.dtype == tensor_pb2.DTYPE_INT64 and len(tensor.int64_values) == 1 and (
+                    not tensor.shape):
+                return int(tensor.int64_values[0])
+            value = observation_from_tensor(tensor)
+            return int(value) if np.ndim(value) == 0 else value
+        return read_discrete
+    if isinstance(space, spaces.Box) and space.dtype == np.float32:
+        shape = tuple(space.shape)
+        size = math.prod(shape)
+
+        def read_box(tensor: tensor_pb2.Tensor) -> Any:
+            values = tensor.float32_values
+            if tensor.dtype == tensor_pb2.DTYPE_FLOAT32 and len(values) == size and (
+                    tuple(tensor.shape) == shape):
+                return np.fromiter(values, np.float32, size).reshape(shape)
+            return observation_from_tensor(tensor)
+        return read_box
+    return observation_from_tensor
+
+
+def action_writer(space: Any, spaces: ModuleType,
+                  clip: bool = False) -> Callable[[Any], tensor_pb2.Tensor]:
+    """The function that turns an action for `space` into its tensor (element_to_tensor's
+    conversions), made once per environment: an integer for a Discrete space goes straight
+    into an int64 scalar. With `clip`, a Box action is clipped into the space first, as
+    Gymnasium's Pendulum clips its torque (NaN stays NaN, for the server to refuse).
+    """
+    if isinstance(space, spaces.Discrete):
+        def write_discrete(action: Any) -> tensor_pb2.Tensor:
+            if isinstance(action, (int, np.integer)) and not isinstance(action, (bool, np.bool_)):
+                return tensor_pb2.Tensor(dtype=tensor_pb2.DTYPE_INT64, int64_values=[int(action)])
+            return element_to_tensor(space, action, spaces)
+        return write_discrete
+    if isinstance(space, spaces.Box) and clip:
+        def write_clipped(action: Any) -> tensor_pb2.Tensor:
+            array = np.asarray(action)
+            if array.dtype.kind in "iub" or array.dtype == np.float16:
+                array = array.astype(space.dtype)
+            if array.dtype.kind == "f" and array.shape == space.shape:
+                array = np.clip(array, space.low, space.high).astype(array.dtype, copy=False)
+            return element_to_tensor(space, array, spaces)
+        return write_clipped
+    return lambda action: element_to_tensor(space, action, spaces)

@@ -4,12 +4,15 @@ The fields Gymnasium's EnvSpec has (id, reward_threshold, max_episode_steps, kwa
 their names and meaning, so code and wrappers that read `env.spec` work unchanged; the server's
 extra facts (description, render modes, the kwargs it accepts, whether it publishes a transition
 model) follow them. Not frozen, because Gymnasium's wrappers copy a spec and add to
-`additional_wrappers`.
+`additional_wrappers`. An environment's `remote_spec` is always one of these; its `spec` is one
+too without gymnasium, and with gymnasium the real gymnasium EnvSpec that gymnasium_spec makes,
+from which gymnasium.make (and check_env, through spec.make) makes the environment again.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from typing import Any
 
 from gymrpc import structs
@@ -83,3 +86,42 @@ class EnvSpec:
             has_transition_model=message.has_transition_model,
             accepted_reset_options=tuple(KwargSpec.from_proto(option)
                                          for option in message.reset_options))
+
+
+# Where gymnasium.make and gymnasium.make_vec find gymrpc's environments (registration.py).
+ENTRY_POINT = "gymrpc.registration:make_registered"
+VECTOR_ENTRY_POINT = "gymrpc.registration:make_registered_vector"
+DEFAULT_NAMESPACE = "gymrpc"
+
+# The largest time limit the wire holds: what max_episode_steps=-1 asks the server for.
+_NO_TIME_LIMIT = 2**31 - 1
+
+
+def gymnasium_kwargs(remote: EnvSpec, target: str, connection_options: Mapping[str, Any],
+                     make_options: Mapping[str, Any]) -> dict[str, Any]:
+    """The kwargs of the entry point that makes `remote` again: the server's id and address,
+    the connection's and make's options, and the environment's kwargs (under env_kwargs, as
+    some environments have kwargs named like make's own, PendulumCart-v0's `target`)."""
+    kwargs = {"env_id": remote.id, "target": target, **connection_options, **make_options}
+    if remote.kwargs:
+        kwargs["env_kwargs"] = dict(remote.kwargs)
+    return kwargs
+
+
+def gymnasium_spec(remote: EnvSpec, connection: Any, make_options: Mapping[str, Any],
+                   namespace: str = DEFAULT_NAMESPACE, extra_kwargs: Mapping[str, Any] = {}
+                   ) -> Any:
+    """The gymnasium.envs.registration.EnvSpec of an environment made as `remote` says, through
+    `connection`, with `make_options` (render_mode, streaming, ...): gymnasium.make(spec) makes
+    another such environment, wrapped as gymnasium.make wraps one (PassiveEnvChecker,
+    OrderEnforcing, TimeLimit of the spec's max_episode_steps)."""
+    from gymnasium.envs.registration import EnvSpec as GymnasiumEnvSpec
+
+    limit = remote.max_episode_steps
+    return GymnasiumEnvSpec(
+        id=f"{namespace}/{remote.id}" if namespace else remote.id, entry_point=ENTRY_POINT,
+        reward_threshold=remote.reward_threshold, nondeterministic=False,
+        max_episode_steps=None if limit == _NO_TIME_LIMIT else limit,
+        kwargs={**gymnasium_kwargs(remote, connection.target, connection.options, make_options),
+                **extra_kwargs},
+        vector_entry_point=VECTOR_ENTRY_POINT)

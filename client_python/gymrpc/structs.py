@@ -106,4 +106,6 @@ def _info_value(key: str, value: Any) -> Any:
 def info_from_struct(struct: struct_pb2.Struct) -> dict[str, Any]:
     """Returns an environment's info: lists of numbers become float64 arrays ("action_mask"
     an int8 array, Gymnasium's mask type); everything else is as from_struct returns it."""
+    if not struct.fields:
+        return {}
     return {key: _info_value(key, value) for key, value in from_struct(struct).items()}

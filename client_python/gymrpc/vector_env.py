@@ -6,26 +6,32 @@ VectorEnv API (gymnasium.make_vec(env_id, num_envs, vectorization_mode="sync") o
     observations, rewards, terminations, truncations, infos = envs.step(
         envs.action_space.sample())
 
-The copies step together in one VectorStep call, in parallel on the server, and observations
-travel packed as one tensor. Infos are batched as Gymnasium batches them (vector_info.py): the
-server packs each key of numbers or bools into one tensor over the copies (MakeRequest's
-pack_infos), which becomes its array as it is, and sends the rest per copy. The copies do not
-render.
+The copies step together in one VectorStep call (on a Session stream, as RemoteEnv's steps),
+in parallel on the server, and observations travel packed as one tensor. Infos are batched as
+Gymnasium batches them (vector_info.py): the server packs each key of numbers or bools into one
+tensor over the copies (MakeRequest's pack_infos), which becomes its array as it is, and sends
+the rest per copy. The copies do not render. Closing, garbage collection, exit and leases work
+as for RemoteEnv.
 """
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import grpc
 import numpy as np
 
-from gymrpc import base, compat, errors, reconnect, space_proto, structs, tensors, vector_info
+from gymrpc import base, compat, reconnect, space_proto, structs, tensors, vector_info
 from gymrpc.connection import DEFAULT_TARGET, Connection
-from gymrpc.remote_env import check_seed, connect, make_kwargs
-from gymrpc.spec import EnvSpec
+from gymrpc.remote_env import (Release, check_seed, connect, entropy_seed, make_kwargs,
+                               wire_time_limit)
+from gymrpc.spec import EnvSpec, gymnasium_spec
+from gymrpc.transport import make_transport
 from gymrpc.v1 import env_service_pb2
+
+_CALL_NAMES = {"vector_reset": "VectorReset", "vector_step": "VectorStep"}
 
 _WIRE_AUTORESET = {
     "NextStep": env_service_pb2.AUTORESET_MODE_NEXT_STEP,
@@ -56,48 +62,62 @@ class RemoteVectorEnv(compat.VectorEnv):
         env_id: the environment, e.g. "CartPole-v1".
         num_envs: the number of copies (at most the server's --max_vector_copies).
         target: the server's host:port, or a Connection to share.
-        max_episode_steps: overrides every copy's time limit when given.
+        max_episode_steps: overrides every copy's time limit when given (-1: none).
         autoreset_mode: what an ended copy does (AutoresetMode; NEXT_STEP by default).
-        env_kwargs, token, root_certificates, certificate_chain, private_key, tls, timeout,
-            **kwargs: as for RemoteEnv.
+        render_mode: None; the copies do not render (a server's vector environment has no
+            frames), so any other value is refused: render single environments instead, e.g.
+            gymnasium.make_vec(..., vectorization_mode="sync", render_mode="rgb_array").
+        env_kwargs, streaming, token, root_certificates, certificate_chain, private_key, tls,
+            timeout, lease, **kwargs: as for RemoteEnv.
     """
 
     def __init__(self, env_id: str, num_envs: int, target: str | Connection = DEFAULT_TARGET,
                  *, max_episode_steps: int | None = None,
                  autoreset_mode: Any = base.AutoresetMode.NEXT_STEP,
-                 env_kwargs: Mapping[str, Any] | None = None, token: str | None = None,
+                 render_mode: str | None = None, env_kwargs: Mapping[str, Any] | None = None,
+                 streaming: bool = True, token: str | None = None,
                  root_certificates: bytes | str | None = None,
                  certificate_chain: bytes | str | None = None,
                  private_key: bytes | str | None = None, tls: bool | None = None,
-                 timeout: float | None = None, **kwargs: Any):
+                 timeout: float | None = None, lease: bool | None = None, **kwargs: Any):
+        self.closed = True  # until the copies exist (Gymnasium's VectorEnv.__del__ closes)
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or (
                 num_envs < 1):
             raise ValueError(f"num_envs is an int >= 1, not {num_envs!r}")
+        if render_mode is not None:
+            raise ValueError(
+                f"a vector environment's copies do not render on the server, so render_mode "
+                f"is None, not {render_mode!r}; for frames, make single environments, e.g. "
+                "gymnasium.make_vec(..., vectorization_mode=\"sync\", "
+                f"render_mode={render_mode!r})")
         kwargs = make_kwargs(env_kwargs, kwargs)
         mode = to_autoreset_mode(autoreset_mode)
-        self.closed = True  # until the copies exist
-        self._connection, self._owns_connection = connect(target, {
+        self._connection, owns_connection = connect(target, {
             "token": token, "root_certificates": root_certificates,
             "certificate_chain": certificate_chain, "private_key": private_key, "tls": tls,
-            "timeout": timeout})
+            "timeout": timeout, "lease": lease})
+        self._release = Release(self._connection, owns_connection, f"{env_id} x{num_envs}")
+        self._finalizer = weakref.finalize(self, self._release)
         try:
             request = env_service_pb2.MakeRequest(env_id=env_id, num_envs=int(num_envs),
                                                   autoreset_mode=_WIRE_AUTORESET[mode.value],
                                                   kwargs=structs.to_struct(kwargs),
                                                   pack_infos=True)
-            if max_episode_steps is not None:
-                request.max_episode_steps = max_episode_steps
+            limit = wire_time_limit(max_episode_steps)
+            if limit is not None:
+                request.max_episode_steps = limit
             self._make_request = request  # what reconnect() sends again
-            made = self._connection.call("Make", request,
-                                         f"Make({env_id!r}, num_envs={num_envs})")
+            made = self._connection.make(request, f"Make({env_id!r}, num_envs={num_envs})")
         except BaseException:
-            self._close_connection()
+            self._finalizer()
             raise
-        self._handle = made.handle
+        self._handle = self._release.handle = made.handle
         self.closed = False
+        self._transport = self._release.transport = make_transport(self._connection, streaming)
+        self._seeded = False
         try:
             self.num_envs = made.num_envs
-            self.spec = EnvSpec.from_proto(made.spec, kwargs)
+            self.remote_spec = EnvSpec.from_proto(made.spec, kwargs)
             self.single_observation_space = space_proto.space_from_proto(
                 made.spec.observation_space, compat.spaces)
             self.single_action_space = space_proto.space_from_proto(made.spec.action_space,
@@ -112,30 +132,51 @@ class RemoteVectorEnv(compat.VectorEnv):
         self.autoreset_mode = mode
         self.metadata = {"autoreset_mode": mode, "render_modes": []}
         self.render_mode = None
+        make_options = {name: value for name, value in (
+            ("autoreset_mode", None if mode.name == "NEXT_STEP" else mode.name),
+            ("streaming", None if streaming else False)) if value is not None}
+        self.spec = (gymnasium_spec(self.remote_spec, self._connection, make_options,
+                                    extra_kwargs={"num_envs": self.num_envs,
+                                                  "vectorization_mode": "vector_entry_point"})
+                     if compat.GYMNASIUM else self.remote_spec)
 
-    def reset(self, *, seed: int | Sequence[int] | None = None,
+    def reset(self, *, seed: int | Sequence[int | None] | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
-        """Resets every copy, copy i with seed + i (a list must be [seed, seed + 1, ...]).
+        """Resets every copy: with an int seed, copy i with seed + i; with a list, copy i with
+        seed[i] (None: that copy's generator goes on), as Gymnasium's SyncVectorEnv does.
 
         options["reset_mask"] (num_envs bools) resets only those copies; the others keep their
-        last observation. The other options go to every copy's reset.
+        last observation. The other options go to every copy's reset. The first reset without
+        a seed picks one from entropy, so envs.np_random_seed replays it.
         """
-        seed = self._base_seed(seed)
-        super().reset(seed=seed)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
-        request = env_service_pb2.VectorResetRequest(
-            handle=self._handle, options=structs.to_struct(options, "options"))
-        if seed is not None:
-            request.seed = seed
         if mask is not None:
             mask = np.asarray(mask)
             if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
                 raise ValueError(f"reset_mask is a bool array of shape ({self.num_envs},), "
                                  f"not {mask.dtype} of shape {mask.shape}")
-            request.reset_mask.extend(mask.tolist())
-        response = self._call("VectorReset", request)
-        return (tensors.to_numpy(response.observations), self._batch_infos(response))
+        if seed is None and not self._seeded:
+            seed = entropy_seed()
+        self._seeded = True
+        groups = self._seed_groups(seed, mask)
+        if isinstance(seed, (int, np.integer)):
+            super().reset(seed=int(seed))
+        wire_options = structs.to_struct(options, "options")
+        answers = []
+        for base_seed, group_mask in groups:
+            request = env_service_pb2.VectorResetRequest(handle=self._handle,
+                                                         options=wire_options)
+            if base_seed is not None:
+                request.seed = base_seed
+            if group_mask is not None:
+                request.reset_mask.extend(group_mask.tolist())
+            response = self._call("vector_reset", request)
+            answers.append((group_mask, self._batch_infos(response)))
+        observations = tensors.to_numpy(response.observations)
+        if len(answers) == 1:
+            return observations, answers[0][1]
+        return observations, vector_info.merge_masked(answers, self.num_envs)
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
@@ -144,7 +185,7 @@ class RemoteVectorEnv(compat.VectorEnv):
         request = env_service_pb2.VectorStepRequest(
             handle=self._handle,
             actions=space_proto.element_to_tensor(self.action_space, actions, compat.spaces))
-        response = self._call("VectorStep", request)
+        response = self._call("vector_step", request)
         return (tensors.to_numpy(response.observations),
                 np.array(response.rewards, dtype=np.float64),
                 np.array(response.terminations, dtype=np.bool_),
@@ -160,15 +201,8 @@ class RemoteVectorEnv(compat.VectorEnv):
         if self.closed:
             return
         self.closed = True
-        try:
-            self._connection.call("Close", env_service_pb2.CloseRequest(handle=self._handle),
-                                  f"Close on {self._name()}")
-        except (errors.NotFoundError, errors.UnavailableError):
-            # Nothing left to close: a restarted server forgot the environment, and a vanished
-            # one's idle timeout reaps it.
-            pass
-        finally:
-            self._close_connection()
+        self._finalizer.detach()
+        self._release(quietly=False)
 
     def __enter__(self) -> RemoteVectorEnv:
         return self
@@ -176,6 +210,12 @@ class RemoteVectorEnv(compat.VectorEnv):
     def __exit__(self, *exc_info: Any) -> bool:
         self.close()
         return False
+
+    def __reduce_ex__(self, protocol: Any) -> Any:
+        raise TypeError(
+            f"a RemoteVectorEnv ({self._name()}) cannot be pickled or copied: it is a handle on "
+            f"environments that live in the server at {self._connection.target}, whose episodes "
+            "cannot travel; pass a function that makes one instead")
 
     @property
     def handle(self) -> str:
@@ -187,28 +227,37 @@ class RemoteVectorEnv(compat.VectorEnv):
         same id, number of copies, kwargs, time limit and autoreset mode; every copy's episode
         is lost, so reset() comes next."""
         if self.closed:
-            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
-                                    "this client closed the copies; make new ones",
-                                    f"reconnect of {self._name()}", self._connection.target,
-                                    self._connection.timeout)
+            raise self._connection.error(grpc.StatusCode.FAILED_PRECONDITION,
+                                         "this client closed the copies; make new ones",
+                                         f"reconnect of {self._name()}")
+        self._transport.close()
         made = reconnect.remake(self._connection, self._handle, self._make_request,
                                 f"Make of {self._name()} again", timeout)
-        self._handle = made.handle
+        self._handle = self._release.handle = made.handle
+        self._seeded = False
 
-    def _base_seed(self, seed: int | Sequence[int] | None) -> int | None:
-        """The wire's seed for `seed`: copy i gets base + i, so only such lists map to one."""
+    def _seed_groups(self, seed: Any, mask: np.ndarray | None) -> list[tuple[
+            int | None, np.ndarray | None]]:
+        """The VectorReset calls that give each copy its seed: (base seed, mask) pairs, since
+        the server seeds copy i with base + i (wrapping around 2**64). One call for an int, for
+        None, and for a list [s, s + 1, ...]; otherwise one per base the list needs (copies
+        whose seed is None reset together, unseeded)."""
         if seed is None or isinstance(seed, (int, np.integer)):
-            return check_seed(seed)
+            return [(check_seed(seed), mask)]
         seeds = list(seed)
         if len(seeds) != self.num_envs:
             raise ValueError(f"{len(seeds)} seeds for {self.num_envs} copies")
-        if all(item is None for item in seeds):
-            return None
-        first = check_seed(seeds[0])
-        if seeds != [first + index for index in range(self.num_envs)]:
-            raise ValueError("the server seeds copy i with seed + i: pass seed=int, or a list "
-                             f"[s, s + 1, ...], not {seeds}")
-        return first
+        selected = np.ones(self.num_envs, dtype=np.bool_) if mask is None else mask
+        bases: dict[int | None, np.ndarray] = {}
+        for index, copy_seed in enumerate(seeds):
+            if not selected[index]:
+                continue
+            checked = check_seed(copy_seed)
+            key = None if checked is None else (checked - index) % 2**64
+            bases.setdefault(key, np.zeros(self.num_envs, dtype=np.bool_))[index] = True
+        if len(bases) == 1 and mask is None:
+            return [(next(iter(bases)), None)]
+        return list(bases.items())
 
     def _batch_infos(self, response: Any) -> dict[str, Any]:
         """The batched infos of a VectorReset or VectorStep answer: the keys left per copy
@@ -245,19 +294,15 @@ class RemoteVectorEnv(compat.VectorEnv):
         return array[()] if array.ndim == 0 else array
 
     def _name(self) -> str:
-        return f"{self.spec.id if self.spec else 'the environment'} x{self.num_envs}"
+        return self._release.name
 
-    def _call(self, method: str, request: Any) -> Any:
+    def _call(self, kind: str, request: Any) -> Any:
+        method = _CALL_NAMES[kind]
         if self.closed:
-            raise errors.make_error(grpc.StatusCode.FAILED_PRECONDITION,
-                                    "this client closed the environments; make new ones",
-                                    f"{method} on {self._name()}", self._connection.target,
-                                    self._connection.timeout)
-        return self._connection.call(method, request, f"{method} on {self._name()}")
-
-    def _close_connection(self) -> None:
-        if self._owns_connection:
-            self._connection.close()
+            raise self._connection.error(grpc.StatusCode.FAILED_PRECONDITION,
+                                         "this client closed the environments; make new ones",
+                                         f"{method} on {self._name()}")
+        return self._transport.call(kind, request, f"{method} on {self._name()}")
 
 
 def make_vec(env_id: str, num_envs: int = 1, target: str | Connection = DEFAULT_TARGET,

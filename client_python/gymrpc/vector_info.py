@@ -73,3 +73,28 @@ def add_packed(infos: dict[str, Any], key: str, values: np.ndarray,
         values = values.astype(structs.info_array_dtype(key), copy=False)
     infos[key], infos[f"_{key}"] = values, present
     return infos
+
+
+def merge_masked(answers: list[tuple[Any, dict[str, Any]]], num_envs: int) -> dict[str, Any]:
+    """The batched info of one reset made of several masked ones (a list of seeds that needs
+    several VectorReset calls): each answer's infos hold the copies it reset, marked by their
+    "_key" masks, and the copies of every answer are put together."""
+    merged: dict[str, Any] = {}
+    for _, infos in answers:
+        _merge_into(merged, infos, num_envs)
+    return merged
+
+
+def _merge_into(merged: dict[str, Any], infos: dict[str, Any], num_envs: int) -> None:
+    for key, value in infos.items():
+        if key.startswith("_") and key[1:] in infos:
+            continue  # a mask, taken with its key
+        mask = infos.get(f"_{key}", np.ones(num_envs, dtype=np.bool_))
+        if key not in merged:
+            merged[key] = ({} if isinstance(value, dict) else np.array(value, copy=True))
+            merged[f"_{key}"] = np.zeros(num_envs, dtype=np.bool_)
+        if isinstance(value, dict):
+            _merge_into(merged[key], value, num_envs)
+        else:
+            merged[key][mask] = value[mask]
+        merged[f"_{key}"] |= mask

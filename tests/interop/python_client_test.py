@@ -82,13 +82,16 @@ class RemoteEnvTest(ServerTestCase):
         self.assertEqual(env.observation_space.n, 500)
         self.assertEqual(env.observation_space.start, 0)
         self.assertEqual(env.action_space.n, 6)
-        self.assertEqual(env.metadata["render_modes"], ["ansi"])
+        self.assertEqual(env.metadata["render_modes"], ["ansi", "rgb_array"])
+        self.assertEqual(env.metadata["render_fps"], 4)
         self.assertEqual(env.render_mode, "ansi")
         self.assertIs(env.unwrapped, env)
-        spec = env.spec
+        # Without gymnasium the spec is the server's description, as remote_spec always is.
+        self.assertIs(env.spec, env.remote_spec)
+        spec = env.remote_spec
         self.assertEqual((spec.id, spec.max_episode_steps, spec.reward_threshold),
                          ("Taxi-v3", 200, 8.0))
-        self.assertEqual(spec.render_modes, ("ansi",))
+        self.assertEqual(spec.render_modes, ("ansi", "rgb_array"))
         self.assertTrue(spec.has_transition_model)
         self.assertEqual([kwarg.name for kwarg in spec.accepted_kwargs],
                          ["is_rainy", "fickle_passenger"])
@@ -107,7 +110,8 @@ class RemoteEnvTest(ServerTestCase):
         self.assertIsInstance(reset, tuple)
         self.assertEqual(len(reset), 2)
         observation, info = reset
-        self.assertIsInstance(observation, np.int64)
+        # A Python int, as Gymnasium's toy-text environments return (Taxi's `int(s)`).
+        self.assertIs(type(observation), int)
         self.assertIn(observation, env.observation_space)
         self.assertEqual(observation, reference.Taxi().reset(42)[0])
         self.assertEqual(info["prob"], 1.0)
@@ -118,7 +122,7 @@ class RemoteEnvTest(ServerTestCase):
         self.assertIsInstance(step, tuple)
         self.assertEqual(len(step), 5)
         observation, reward, terminated, truncated, info = step
-        self.assertIsInstance(observation, np.int64)
+        self.assertIs(type(observation), int)
         self.assertIn(observation, env.observation_space)
         self.assertIsInstance(reward, float)
         self.assertIs(type(terminated), bool)
@@ -172,7 +176,9 @@ class RemoteEnvTest(ServerTestCase):
         self.assertIsInstance(space, compat.spaces.Box)
         self.assertEqual((space.shape, space.dtype), ((4,), np.float32))
         self.assertEqual(space.low[0], np.float32(-4.8))
-        self.assertEqual(space.high[3], np.finfo(np.float32).max)
+        # Gymnasium 1.x's bounds: none on the velocities.
+        self.assertEqual(space.high[3], np.inf)
+        self.assertEqual(space.low[1], -np.inf)
         cart_pole = reference.CartPole()
         observation, info = env.reset(seed=3)
         self.assertEqual((observation.dtype, observation.shape), (np.float32, (4,)))
@@ -238,10 +244,15 @@ class RemoteEnvTest(ServerTestCase):
         self.assertFalse(np.array_equal(cart_pole.render(), image),
                          "the cart moved, so the frame changes")
 
+        taxi_image = self.make(render_mode="rgb_array")
+        taxi_image.reset(seed=0)
+        self.assertEqual((taxi_image.render().dtype, taxi_image.render().shape),
+                         (np.uint8, (350, 550, 3)))  # Gymnasium's Taxi frame
+
         self.assertIsNone(self.make().render())
         self.assert_error(gymrpc.InvalidArgumentError, grpc.StatusCode.INVALID_ARGUMENT,
-                          ["rgb_array"], gymrpc.make, "Taxi-v3", self.target,
-                          render_mode="rgb_array")
+                          ["human", "rgb_array"], gymrpc.make, "Taxi-v3", self.target,
+                          render_mode="human")
 
     def test_errors_keep_the_code_and_the_servers_message(self):
         error = self.assert_error(gymrpc.NotFoundError, grpc.StatusCode.NOT_FOUND,

@@ -2,11 +2,12 @@
 """With gymnasium importable, the Python client builds on Gymnasium's own classes.
 
 gymnasium is not installed here, so a small fake `gymnasium` package (Env, spaces.Discrete /
-Box / MultiDiscrete, vector.VectorEnv / AutoresetMode, with Gymnasium's constructor
-signatures) is written to a temporary directory and put first on the path of a child
-interpreter, which imports gymrpc and reports what it built against the real server. Without
-the fake, the same process must fall back to gymrpc's own classes. Run by CTest with
-PYTHONPATH set to the built package and GYMRPC_SERVER to the server binary.
+Box / MultiDiscrete, vector.VectorEnv / AutoresetMode, envs.registration.EnvSpec, with
+Gymnasium's constructor signatures) is written to a temporary directory and put first on the
+path of a child interpreter, which imports gymrpc and reports what it built against the real
+server. Without the fake, the same process must fall back to gymrpc's own classes. Run by CTest
+with PYTHONPATH set to the built package and GYMRPC_SERVER to the server binary. (The real
+Gymnasium, where a machine has it, is python_anchors_test.py's.)
 """
 
 import importlib.util
@@ -76,6 +77,25 @@ FAKE_GYMNASIUM = {
                               else np.array(start, dtype=self.dtype))
                 self.shape = self.nvec.shape
         ''',
+    "envs/__init__.py": '''
+        ''',
+    "envs/registration.py": '''
+        import dataclasses
+
+
+        @dataclasses.dataclass
+        class EnvSpec:
+            id: str
+            entry_point: object = None
+            reward_threshold: object = None
+            nondeterministic: bool = False
+            max_episode_steps: object = None
+            order_enforce: bool = True
+            disable_env_checker: bool = False
+            kwargs: dict = dataclasses.field(default_factory=dict)
+            additional_wrappers: tuple = ()
+            vector_entry_point: object = None
+        ''',
     "vector/__init__.py": '''
         import enum
 
@@ -118,6 +138,9 @@ with gymrpc.make("Taxi-v3", target) as taxi:
                             int(taxi.action_space.n)]
     observation, _ = taxi.reset(seed=5)
     facts["taxi_reset"] = [int(observation), taxi.seeded_with]
+    spec = taxi.spec
+    facts["taxi_spec"] = [type(spec).__module__ + "." + type(spec).__name__, spec.id,
+                          spec.entry_point, spec.max_episode_steps, spec.kwargs]
     facts["taxi_step"] = int(taxi.step(np.int32(1))[0])
 
 with gymrpc.make("CartPole-v1", target) as cart_pole:
@@ -181,6 +204,11 @@ class GymnasiumTest(unittest.TestCase):
         # Gymnasium's reset was called with the seed (to seed np_random), and the episode
         # is the server's: Taxi's start state for seed 5.
         self.assertEqual(facts["taxi_reset"], [reference.Taxi().reset(5)[0], 5])
+        # Gymnasium's own EnvSpec, from which gymnasium.make makes the environment again.
+        self.assertEqual(facts["taxi_spec"], [
+            "gymnasium.envs.registration.EnvSpec", "gymrpc/Taxi-v3",
+            "gymrpc.registration:make_registered", 200,
+            {"env_id": "Taxi-v3", "target": self.server.target}])
         taxi = reference.Taxi()
         taxi.reset(5)
         self.assertEqual(facts["taxi_step"], taxi.step(1)[0])

@@ -196,9 +196,9 @@ class RemoteVectorEnvTest(unittest.TestCase):
         first, _ = envs.reset(seed=[5, 6, 7])
         np.testing.assert_array_equal(first, envs.reset(seed=5)[0])
         with self.assertRaises(ValueError):
-            envs.reset(seed=[5, 5, 5])
-        with self.assertRaises(ValueError):
             envs.reset(seed=[5, 6])
+        with self.assertRaises(ValueError):
+            envs.reset(seed=[5, -1, 7])
         with self.assertRaises(gymrpc.InvalidArgumentError) as caught:
             envs.step(np.zeros(NUM_ENVS + 1, dtype=np.int64))
         self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
@@ -208,6 +208,44 @@ class RemoteVectorEnvTest(unittest.TestCase):
             gymrpc.make_vec("Taxi-v3", 0, self.target)
         with self.assertRaises(ValueError):
             gymrpc.make_vec("Taxi-v3", 2, self.target, autoreset_mode="Sometimes")
+
+    def test_any_list_of_seeds_seeds_each_copy_as_gymnasiums_sync_vector_env_does(self):
+        # Copy i reset with seeds[i], as gymnasium.vector.SyncVectorEnv resets its copy i.
+        envs = self.make_vec()
+        starts = [reference.Taxi().reset(seed)[0] for seed in (3, 1, 4)]
+        observations, infos = envs.reset(seed=[3, 1, 4])
+        self.assertEqual(observations.tolist(), starts)
+        self.assertEqual(infos["_prob"].tolist(), [True] * NUM_ENVS)
+        self.assertEqual(infos["action_mask"].shape, (NUM_ENVS, 6))
+        for index, seed in enumerate((3, 1, 4)):
+            np.testing.assert_array_equal(infos["action_mask"][index],
+                                          reference.Taxi().reset(seed)[1]["action_mask"])
+        # Repeated seeds, and seeds beyond the first copy's wrap-around.
+        repeated, _ = envs.reset(seed=[2**64 - 1, 2**64 - 1, 0])
+        self.assertEqual(repeated.tolist(), [reference.Taxi().reset(2**64 - 1)[0]] * 2 +
+                         [reference.Taxi().reset(0)[0]])
+        # None goes on with that copy's generator; a mask resets only its copies.
+        envs.reset(seed=[7, 7, 7])
+        following = reference.Taxi()
+        following.reset(7)
+        mixed, _ = envs.reset(seed=[9, None, 11])
+        self.assertEqual(mixed.tolist(), [reference.Taxi().reset(9)[0], following.reset()[0],
+                                          reference.Taxi().reset(11)[0]])
+        masked, infos = envs.reset(seed=[5, 6, 8], options={
+            "reset_mask": np.array([False, True, True])})
+        self.assertEqual(masked.tolist(), [mixed[0], reference.Taxi().reset(6)[0],
+                                           reference.Taxi().reset(8)[0]])
+        self.assertEqual(infos["_prob"].tolist(), [False, True, True])
+        # Gymnasium's np_random takes an int seed.
+        envs.reset(seed=12)
+        self.assertEqual(envs.np_random.bit_generator.state,
+                         np.random.default_rng(12).bit_generator.state)
+
+    def test_vector_environments_do_not_render(self):
+        with self.assertRaises(ValueError) as caught:
+            gymrpc.make_vec("Taxi-v3", 2, self.target, render_mode="ansi")
+        self.assertIn("vectorization_mode", str(caught.exception))
+        self.assertIsNone(self.make_vec(render_mode=None).render())
 
     def test_close_is_idempotent_and_frees_the_copies(self):
         with gymrpc.make_vec("Taxi-v3", 2, self.target) as envs:

@@ -270,7 +270,8 @@ class TaxiInteropTest(unittest.TestCase):
         self.assertEqual(taxi.max_episode_steps, 200)
         self.assertTrue(taxi.HasField("reward_threshold"))
         self.assertEqual(taxi.reward_threshold, 8.0)
-        self.assertEqual(list(taxi.render_modes), ["ansi"])
+        self.assertEqual(list(taxi.render_modes), ["ansi", "rgb_array"])
+        self.assertEqual(taxi.render_fps, 4)  # Gymnasium's metadata["render_fps"]
         self.assertTrue(taxi.has_transition_model)
 
     def test_reset_seeds_like_gymnasium(self):
