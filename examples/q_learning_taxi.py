@@ -3,9 +3,10 @@
 
 The twin of q_learning_taxi.cc, written as a Gymnasium tutorial would write it:
 the environment is gymrpc.make("Taxi-v3"), and nothing else knows it is remote.
-Start a server first (scripts/run), then:
+Start a server first (scripts/run), install the client (docs/clients.md:
+`pip install ./client_python` into .venv), then:
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/q_learning_taxi.py \
+    .venv/bin/python examples/q_learning_taxi.py \
         [--target=127.0.0.1:50051] [--episodes=2000] [--seed=0] [--eval_episodes=100]
 
 It prints the learning curve in ten slices of the training episodes, then the

@@ -4,9 +4,10 @@
 It makes the environment, resets it with a seed, steps random actions until
 the episode ends, renders it as text and closes it, through the Python client
 (client_python/gymrpc), whose environments have Gymnasium's API. Start a
-server first (scripts/run), then:
+server first (scripts/run), install the client (docs/clients.md: `pip install
+./client_python` into .venv), then:
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/random_agent.py \
+    .venv/bin/python examples/random_agent.py \
         [--target=127.0.0.1:50051] [--env=Taxi-v3] [--seed=42] [--token_file=FILE]
 
 With --token_file (for a server started with --auth_token_file), every call

@@ -48,6 +48,17 @@ foreach(name spaces client vector_env gymnasium reconnect)
                TIMEOUT 120)
 endforeach()
 
+# `pip install ./client_python` into a fresh virtual environment, offline, and the installed
+# package on its own (no PYTHONPATH): its stubs, and an episode of the example.
+add_test(NAME interop.python_install
+         COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.py)
+set_tests_properties(
+  interop.python_install
+  PROPERTIES ENVIRONMENT
+             "PYTHONPATH=${GYMRPC_PYTHON_DIR};GYMRPC_SERVER=$<TARGET_FILE:gymrpc-server>;GYMRPC_PY_EXAMPLE=${PROJECT_SOURCE_DIR}/examples/random_agent.py"
+             FIXTURES_REQUIRED gymrpc_python_stubs
+             TIMEOUT 300)
+
 add_test(NAME interop.plot_learning_curve
          COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_learning_curve_test.py)
 set_tests_properties(interop.plot_learning_curve PROPERTIES TIMEOUT 120)

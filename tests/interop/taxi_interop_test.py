@@ -96,6 +96,10 @@ class ServerProcess:
                                f"{line!r}")
         return line[len(self.LISTENING_PREFIX):]
 
+    @property
+    def pid(self):
+        return self._process.pid
+
     def stop(self):
         """Sends SIGTERM and returns the exit code.
 
