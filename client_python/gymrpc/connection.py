@@ -36,6 +36,11 @@ DEFAULT_TIMEOUT_SECONDS = 10.0
 # the parent's too), only kept so that they are not destroyed either.
 _INHERITED_CHANNELS: list[Any] = []
 
+# A channel of its own connection: gRPC otherwise shares one TCP connection among the channels
+# to a target, through a process-wide pool that a forked child inherits, so that the child's new
+# channel would write into its parent's connection.
+_CHANNEL_OPTIONS = (("grpc.use_local_subchannel_pool", 1),)
+
 
 def _pem(value: bytes | str | None, name: str) -> bytes | None:
     """PEM contents as bytes, as grpc wants them (a str is encoded)."""
@@ -143,9 +148,10 @@ class Connection:
                 # Made before a fork, in the parent: its socket is the parent's too.
                 _INHERITED_CHANNELS.append(self._channel)
             if self._credentials is not None:
-                self._channel = grpc.secure_channel(self.target, self._credentials)
+                self._channel = grpc.secure_channel(self.target, self._credentials,
+                                                    _CHANNEL_OPTIONS)
             else:
-                self._channel = grpc.insecure_channel(self.target)
+                self._channel = grpc.insecure_channel(self.target, _CHANNEL_OPTIONS)
             self._stub = env_service_pb2_grpc.EnvServiceStub(self._channel)
             self._lease = None
             self._pid = pid
