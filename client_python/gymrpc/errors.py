@@ -9,6 +9,8 @@ AsyncVectorEnv's, a SubprocVecEnv's) reaches the parent as the same exception.
 
 from __future__ import annotations
 
+from typing import Any
+
 import grpc
 
 
@@ -19,12 +21,22 @@ class Error(Exception):
         code: the gRPC status code (`grpc.StatusCode.NOT_FOUND`, ...).
         details: the server's message, unchanged (for a refused call it names the problem and
             what is allowed).
+
+    Made from a code and details, or from another Error (a copy: how Gymnasium's
+    AsyncVectorEnv re-raises a worker's exception, `type(error)(error)`), or from a message
+    alone (the class's own code, UNKNOWN for Error itself).
     """
 
-    def __init__(self, code: grpc.StatusCode, details: str, message: str | None = None):
+    default_code = grpc.StatusCode.UNKNOWN
+
+    def __init__(self, code: Any, details: str | None = None, message: str | None = None):
+        if isinstance(code, Error):
+            code, details, message = code.code, code.details, str(code)
+        elif not isinstance(code, grpc.StatusCode):
+            code, details = self.default_code, str(code) if details is None else details
         super().__init__(message if message is not None else f"{code.name}: {details}")
         self.code = code
-        self.details = details
+        self.details = details or ""
 
     def __reduce__(self) -> tuple:
         # Exception's own reduction passes only self.args (the message) to __init__.
@@ -34,33 +46,49 @@ class Error(Exception):
 class NotFoundError(Error):
     """NOT_FOUND: an unknown environment id, or an unknown, closed or reaped handle."""
 
+    default_code = grpc.StatusCode.NOT_FOUND
+
 
 class InvalidArgumentError(Error):
     """INVALID_ARGUMENT: bad kwargs or options, or an action outside the action space."""
+
+    default_code = grpc.StatusCode.INVALID_ARGUMENT
 
 
 class FailedPreconditionError(Error):
     """FAILED_PRECONDITION: a call out of order (step before reset, after the episode ended)."""
 
+    default_code = grpc.StatusCode.FAILED_PRECONDITION
+
 
 class ResourceExhaustedError(Error):
     """RESOURCE_EXHAUSTED: a server limit (environments, copies, streams, message size)."""
+
+    default_code = grpc.StatusCode.RESOURCE_EXHAUSTED
 
 
 class UnavailableError(Error):
     """UNAVAILABLE: the server cannot be reached, or is shutting down."""
 
+    default_code = grpc.StatusCode.UNAVAILABLE
+
 
 class DeadlineExceededError(Error):
     """DEADLINE_EXCEEDED: no answer within the call's timeout."""
+
+    default_code = grpc.StatusCode.DEADLINE_EXCEEDED
 
 
 class UnauthenticatedError(Error):
     """UNAUTHENTICATED: the server wants a token and the call carried none of its tokens."""
 
+    default_code = grpc.StatusCode.UNAUTHENTICATED
+
 
 class PermissionDeniedError(Error):
     """PERMISSION_DENIED: the environment was made with another token or certificate."""
+
+    default_code = grpc.StatusCode.PERMISSION_DENIED
 
 
 _CLASSES = {

@@ -37,7 +37,7 @@ set_tests_properties(
 
 # The Python client (client_python/gymrpc): its spaces, tensors and infos alone, then against
 # the real server (RemoteEnv, RemoteVectorEnv, and with a fake gymnasium on the path).
-foreach(name spaces client vector_env gymnasium reconnect semantics lifetime)
+foreach(name spaces client vector_env gymnasium reconnect semantics lifetime anchors)
   add_test(NAME interop.python_${name}
            COMMAND ${GYMRPC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_${name}_test.py)
   set_tests_properties(

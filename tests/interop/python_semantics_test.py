@@ -138,6 +138,12 @@ class PicklingTest(ServerTestCase):
         self.assertIs(type(copy), gymrpc.InvalidArgumentError)
         self.assertEqual((copy.code, copy.details, str(copy)),
                          (error.code, error.details, str(error)))
+        # Gymnasium's AsyncVectorEnv re-raises a worker's error as type(error)(error).
+        again = type(copy)(copy)
+        self.assertEqual((type(again), again.code, again.details, str(again)),
+                         (type(error), error.code, error.details, str(error)))
+        # A message alone takes the class's code.
+        self.assertEqual(gymrpc.InvalidArgumentError("no").code, grpc.StatusCode.INVALID_ARGUMENT)
         for cls, code in ((gymrpc.Error, grpc.StatusCode.INTERNAL),
                           (gymrpc.NotFoundError, grpc.StatusCode.NOT_FOUND),
                           (gymrpc.UnavailableError, grpc.StatusCode.UNAVAILABLE)):
