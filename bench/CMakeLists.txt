@@ -113,4 +113,17 @@ if(GYMRPC_SYSTEM_PYTHON)
   set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke
                        bench.training_throughput_smoke bench.training_speed_smoke
                        PROPERTIES LABELS bench TIMEOUT 60)
+  # The Python client's figures (python_step_bench.py), without SB3's long comparison.
+  if(TARGET gymrpc_python_stubs)
+    add_test(NAME bench.python_step_smoke
+             COMMAND ${smoke} --expect=python_stream_step/CartPole-v1
+                     --expect=python_unary_step/CartPole-v1 ${GYMRPC_SYSTEM_PYTHON}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python_step_bench.py
+                     --server=$<TARGET_FILE:gymrpc-server>
+                     --echo_server=$<TARGET_FILE:grpc_echo_server> --samples=100 --warmup=10
+                     --block=25 --sb3=0)
+    set_tests_properties(bench.python_step_smoke
+                         PROPERTIES LABELS bench TIMEOUT 60 ENVIRONMENT "PYTHONPATH=${GYMRPC_PYTHON_DIR}"
+                                    FIXTURES_REQUIRED gymrpc_python_stubs)
+  endif()
 endif()

@@ -202,6 +202,7 @@ class RemoteEnv(compat.Env):
         self._handle = self._release.handle = made.handle
         self._closed = False
         self._transport = self._release.transport = make_transport(self._connection, streaming)
+        self._transport.step_request.handle = made.handle
         self._transition_model: dict[int, dict[int, list[tuple]]] | None = None
         self._streaming = streaming
         self._seeded = False
@@ -213,8 +214,8 @@ class RemoteEnv(compat.Env):
                                                              compat.spaces)
             self._observation_from_tensor = space_proto.observation_reader(
                 self.observation_space, compat.spaces)
-            self._action_to_tensor = space_proto.action_writer(self.action_space,
-                                                                 compat.spaces, clip_actions)
+            self._write_action = space_proto.action_writer(self.action_space, compat.spaces,
+                                                           clip_actions)
         except BaseException:
             self.close()
             raise
@@ -228,8 +229,10 @@ class RemoteEnv(compat.Env):
         self.spec = (gymnasium_spec(self.remote_spec, self._connection, make_options)
                      if compat.GYMNASIUM else self.remote_spec)
         self._name = self.remote_spec.id
+        self._step_description = f"Step on {self._name}"
 
-    # Gymnasium's API.
+    # Gymnasium's API. step is the call that counts: it fills the transport's own request in
+    # place (transport.py) and reads the answer with readers made once (space_proto.py).
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
@@ -263,9 +266,11 @@ class RemoteEnv(compat.Env):
         (unless made with clip_actions); stepping an ended episode raises
         FailedPreconditionError until reset.
         """
-        request = env_service_pb2.StepRequest(handle=self._handle,
-                                              action=self._action_to_tensor(action))
-        response = self._call("step", request)
+        if self._closed:
+            raise self._closed_error("Step")
+        transport = self._transport
+        self._write_action(transport.step_request.action, action)
+        response = transport.step(self._step_description)
         return (self._observation_from_tensor(response.observation), response.reward,
                 response.terminated, response.truncated,
                 structs.info_from_struct(response.info))
@@ -343,6 +348,7 @@ class RemoteEnv(compat.Env):
         made = reconnect.remake(self._connection, self._handle, self._make_request,
                                 f"Make({self._name!r}) again", timeout)
         self._handle = self._release.handle = made.handle
+        self._transport.step_request.handle = made.handle
         self._transition_model = None
         self._seeded = False
 

@@ -124,25 +124,34 @@ def observation_reader(space: Any, spaces: ModuleType) -> Callable[[tensor_pb2.T
 
 
 def action_writer(space: Any, spaces: ModuleType,
-                  clip: bool = False) -> Callable[[Any], tensor_pb2.Tensor]:
-    """The function that turns an action for `space` into its tensor (element_to_tensor's
-    conversions), made once per environment: an integer for a Discrete space goes straight
-    into an int64 scalar. With `clip`, a Box action is clipped into the space first, as
-    Gymnasium's Pendulum clips its torque (NaN stays NaN, for the server to refuse).
+                  clip: bool = False) -> Callable[[tensor_pb2.Tensor, Any], None]:
+    """The function that writes an action for `space` into a Tensor message in place (with
+    element_to_tensor's conversions), made once per environment, so that a step fills the same
+    request every time: an integer for a Discrete space goes straight into its int64 scalar. With
+    `clip`, a Box action is clipped into the space first, as Gymnasium's Pendulum clips its
+    torque (NaN stays NaN, for the server to refuse).
     """
     if isinstance(space, spaces.Discrete):
-        def write_discrete(action: Any) -> tensor_pb2.Tensor:
+        def write_discrete(tensor: tensor_pb2.Tensor, action: Any) -> None:
             if isinstance(action, (int, np.integer)) and not isinstance(action, (bool, np.bool_)):
-                return tensor_pb2.Tensor(dtype=tensor_pb2.DTYPE_INT64, int64_values=[int(action)])
-            return element_to_tensor(space, action, spaces)
+                values = tensor.int64_values
+                if tensor.dtype == tensor_pb2.DTYPE_INT64 and len(values) == 1 and (
+                        not tensor.shape):
+                    values[0] = int(action)
+                    return
+                tensor.Clear()  # a first step, or after an action of another kind
+                tensor.dtype = tensor_pb2.DTYPE_INT64
+                tensor.int64_values.append(int(action))
+                return
+            tensor.CopyFrom(element_to_tensor(space, action, spaces))
         return write_discrete
-    if isinstance(space, spaces.Box) and clip:
-        def write_clipped(action: Any) -> tensor_pb2.Tensor:
+
+    def write(tensor: tensor_pb2.Tensor, action: Any) -> None:
+        if clip:
             array = np.asarray(action)
             if array.dtype.kind in "iub" or array.dtype == np.float16:
                 array = array.astype(space.dtype)
             if array.dtype.kind == "f" and array.shape == space.shape:
-                array = np.clip(array, space.low, space.high).astype(array.dtype, copy=False)
-            return element_to_tensor(space, array, spaces)
-        return write_clipped
-    return lambda action: element_to_tensor(space, action, spaces)
+                action = np.clip(array, space.low, space.high).astype(array.dtype, copy=False)
+        tensor.CopyFrom(element_to_tensor(space, action, spaces))
+    return write

@@ -10,6 +10,10 @@ A stream answers without a per-message deadline of gRPC's, so a watchdog thread 
 cancels a stream whose answer is later than the connection's timeout, which then fails as a
 unary call would: DeadlineExceededError. Streams are per process, like channels: a forked child
 opens its own at its first request.
+
+Steps, the calls that count, go through one StepRequest per environment (`step_request`), which
+the caller fills in place and `step()` sends: no message is built or copied per step. Reusing it
+is safe because a step's answer comes only after its request was serialized and sent.
 """
 
 from __future__ import annotations
@@ -37,9 +41,14 @@ class UnaryTransport:
 
     def __init__(self, connection: Connection):
         self._connection = connection
+        self.step_request = env_service_pb2.StepRequest()
 
     def call(self, kind: str, request: Any, description: str) -> Any:
         return self._connection.call(_UNARY[kind], request, description)
+
+    def step(self, description: str) -> env_service_pb2.StepResponse:
+        """Sends step_request as it stands."""
+        return self._connection.call("Step", self.step_request, description)
 
     def close(self) -> None:
         """Nothing to end."""
@@ -111,8 +120,17 @@ class StreamTransport:
         self._connection = connection
         self._stream: _Stream | None = None
         self._pid: int | None = None
+        self._step = env_service_pb2.SessionRequest()
+        self.step_request = self._step.step
 
     def call(self, kind: str, request: Any, description: str) -> Any:
+        return self._send(env_service_pb2.SessionRequest(**{kind: request}), description)
+
+    def step(self, description: str) -> env_service_pb2.StepResponse:
+        """Sends step_request as it stands."""
+        return self._send(self._step, description)
+
+    def _send(self, request: env_service_pb2.SessionRequest, description: str) -> Any:
         connection = self._connection
         if connection.closed:
             raise connection.error(grpc.StatusCode.FAILED_PRECONDITION,
@@ -120,7 +138,7 @@ class StreamTransport:
         stream = self._stream
         if stream is None or self._pid != os.getpid():
             stream = self._open()
-        stream.requests.put(env_service_pb2.SessionRequest(**{kind: request}))
+        stream.requests.put(request)
         stream.due = time.monotonic() + stream.timeout
         try:
             response = next(stream.responses)
