@@ -29,7 +29,8 @@ TEST_F(RemoteEnvTest, ListEnvsDescribesEveryEnvironment) {
     EXPECT_EQ(spec.action_space().discrete().n(), 6);
     EXPECT_EQ(spec.max_episode_steps(), 200);
     EXPECT_EQ(spec.reward_threshold(), 8.0);
-    EXPECT_THAT(spec.render_modes(), ::testing::ElementsAre("ansi"));
+    EXPECT_THAT(spec.render_modes(), ::testing::ElementsAre("ansi", "rgb_array"));
+    EXPECT_EQ(spec.render_fps(), 4.0);  // Gymnasium's metadata["render_fps"]
     EXPECT_TRUE(spec.has_transition_model());
     EXPECT_FALSE(spec.description().empty());
     EXPECT_EQ(spec.reset_options_size(), 0);

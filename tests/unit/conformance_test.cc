@@ -120,6 +120,17 @@ TEST_P(ConformanceTest, EpisodesAreTruncatedAtTheTimeLimit) {
   }
 }
 
+// Gymnasium's passive checker wants metadata["render_fps"] from an environment that renders.
+TEST_P(ConformanceTest, AnEnvironmentThatRendersDeclaresItsFramesPerSecond) {
+  const EnvSpec* spec = *AllEnvs().Find(GetParam());
+  if (spec->render_modes.empty()) {
+    EXPECT_FALSE(spec->render_fps.has_value());
+    return;
+  }
+  ASSERT_TRUE(spec->render_fps.has_value());
+  EXPECT_GT(*spec->render_fps, 0.0);
+}
+
 TEST_P(ConformanceTest, EveryDeclaredRenderModeDraws) {
   const EnvSpec* spec = *AllEnvs().Find(GetParam());
   for (const std::string& mode : spec->render_modes) {

@@ -136,6 +136,7 @@ EnvSpec HandMadeSpec() {
   spec.max_episode_steps = 100;
   spec.reward_threshold = 9.5;
   spec.render_modes = {"ansi", "rgb_array"};
+  spec.render_fps = 12.5;
   spec.kwargs = {
       {.name = "mode",
        .type = KwargType::kString,
@@ -197,6 +198,8 @@ TEST(ConvertTest, SpecsCarryEveryFieldWithKwargsAndResetOptions) {
   ASSERT_TRUE(proto.has_reward_threshold());
   EXPECT_EQ(proto.reward_threshold(), 9.5);
   EXPECT_THAT(proto.render_modes(), ElementsAre("ansi", "rgb_array"));
+  ASSERT_TRUE(proto.has_render_fps());
+  EXPECT_EQ(proto.render_fps(), 12.5);
   EXPECT_TRUE(proto.has_transition_model());
   ASSERT_EQ(proto.kwargs_size(), 2);
   ExpectKwargSpec(proto.kwargs(0), spec.kwargs[0], v1::KWARG_TYPE_STRING);
@@ -218,6 +221,7 @@ TEST(ConvertTest, SpecsWithoutLimitsOrOptionsLeaveThemUnset) {
                  std::nullopt, &proto);
   EXPECT_FALSE(proto.has_max_episode_steps());
   EXPECT_FALSE(proto.has_reward_threshold());
+  EXPECT_FALSE(proto.has_render_fps());
   EXPECT_FALSE(proto.has_transition_model());
   EXPECT_THAT(proto.kwargs(), IsEmpty());
   EXPECT_THAT(proto.reset_options(), IsEmpty());
