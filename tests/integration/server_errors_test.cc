@@ -84,7 +84,7 @@ TEST_F(ServerErrorsTest, BadKwargsAndRenderModesAreInvalidArguments) {
               absl::StatusCode::kInvalidArgument, "'preset' must be a string");
   ExpectError(RemoteEnv::Make(channel_, "GridWorld-v0", {{"preset", "9x9"}}).status(),
               absl::StatusCode::kInvalidArgument, "'preset' must be one of");
-  ExpectError(RemoteEnv::Make(channel_, "Taxi-v3", {}, {.render_mode = "rgb_array"}).status(),
+  ExpectError(RemoteEnv::Make(channel_, "GridWorld-v0", {}, {.render_mode = "rgb_array"}).status(),
               absl::StatusCode::kInvalidArgument, "render_mode 'rgb_array' is not declared");
   ExpectError(RemoteEnv::Make(channel_, "Taxi-v3", {}, {.max_episode_steps = -5}).status(),
               absl::StatusCode::kInvalidArgument, "max_episode_steps");

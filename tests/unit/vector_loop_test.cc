@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "rl/agents/make_agent.h"
 #include "rl/train/loop.h"
 #include "tests/unit/test_envs.h"
@@ -96,9 +99,11 @@ TEST(VectorLoopTest, OtherAutoresetModesAndOnPolicyAgentsAreRefused) {
   EXPECT_EQ(TrainVector(*next_step, *eval_env, agent, {.max_steps = 10}).status().code(),
             absl::StatusCode::kInvalidArgument);
   auto same_step = MakeVector(2, AutoresetMode::kSameStep);
-  agents::Hyperparameters none;
+  // CartPole-v1's velocities are unbounded, as in Gymnasium 1.x: the table needs finite ranges.
+  agents::Hyperparameters ranges(std::map<std::string, std::string>{
+      {"observation_low", "-4.8,-5,-0.42,-5"}, {"observation_high", "4.8,5,0.42,5"}});
   absl::StatusOr<std::unique_ptr<agents::Agent>> sarsa = agents::MakeAgent(
-      "sarsa", same_step->single_observation_space(), same_step->single_action_space(), none, 0);
+      "sarsa", same_step->single_observation_space(), same_step->single_action_space(), ranges, 0);
   ASSERT_TRUE(sarsa.ok()) << sarsa.status();
   absl::Status refused = TrainVector(*same_step, *eval_env, **sarsa, {.max_steps = 10}).status();
   EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument);
