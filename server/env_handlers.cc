@@ -44,6 +44,7 @@ EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions,
                          int max_vector_copies, ServerMetrics* metrics)
     : registry_(registry),
       sessions_(sessions),
+      leases_(sessions, sessions.max_sessions()),
       pool_(pool),
       max_vector_copies_(max_vector_copies),
       metrics_(metrics) {
@@ -72,6 +73,8 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
         "(ListEnvs lists them all)");
   }
   ASSIGN_OR_RETURN(const EnvSpec* spec, registry_.Find(request.env_id()));
+  // Refused before the environment is made, not after.
+  if (!request.lease_id().empty()) RETURN_IF_ERROR(leases_.Check(request.lease_id(), caller));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
   if (request.has_num_envs()) {
@@ -90,10 +93,32 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
                                   request.render_mode(), max_episode_steps));
   SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env), caller));
+  RETURN_IF_ERROR(BindToLease(caller, request, handle));
   VLOG(1) << "made " << spec->id << " " << handle;
   response->set_handle(std::move(handle));
   return absl::OkStatus();
 }
+
+absl::Status EnvHandlers::BindToLease(const std::string& caller, const v1::MakeRequest& request,
+                                      const std::string& handle) {
+  if (request.lease_id().empty()) return absl::OkStatus();
+  const absl::Status bound = leases_.Bind(request.lease_id(), caller, handle);
+  if (!bound.ok()) sessions_.Remove(handle, caller).IgnoreError();
+  return bound;
+}
+
+absl::Status EnvHandlers::OpenLease(const std::string& caller, v1::LeaseResponse* response) {
+  absl::StatusOr<std::string> lease_id = leases_.Open(caller);
+  // The table holds one lease per --max_envs environment: a full one is that limit's refusal.
+  if (absl::IsResourceExhausted(lease_id.status()) && metrics_ != nullptr) {
+    metrics_->Refused(Refusal::kMaxEnvs, caller);
+  }
+  RETURN_IF_ERROR(lease_id.status());
+  response->set_lease_id(*std::move(lease_id));
+  return absl::OkStatus();
+}
+
+void EnvHandlers::EndLease(const std::string& lease_id) { leases_.End(lease_id); }
 
 absl::Status EnvHandlers::Reset(const std::string& caller, const v1::ResetRequest& request,
                                 v1::ResetResponse* response) {
@@ -139,6 +164,7 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
                        /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle,
                    sessions_.Add(spec.id, std::move(vector_env), caller, request.pack_infos()));
+  RETURN_IF_ERROR(BindToLease(caller, request, handle));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
   response->set_handle(std::move(handle));
   response->set_num_envs(num_envs);
@@ -200,6 +226,7 @@ absl::Status EnvHandlers::Close(const std::string& caller, const v1::CloseReques
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
   RETURN_IF_ERROR(sessions_.Remove(request.handle(), caller));
+  leases_.Unbind(request.handle());
   VLOG(1) << "closed " << request.handle();
   return absl::OkStatus();
 }

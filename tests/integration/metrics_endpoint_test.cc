@@ -1,8 +1,9 @@
 // gymrpc-server's metrics over HTTP, read as a Prometheus scrape reads them: after a short
 // load through the client with a token, /metrics has every metric with its type, the live
 // environments and steps of the load labelled by the token's number and never the token, the
-// Session stream's requests timed, a call without a token refused; and an address the server
-// cannot serve metrics on stops it before it listens.
+// Session stream's requests timed, a call without a token refused; Lease calls refused for want
+// of a token or beyond --max_envs counted as those refusals; and an address the server cannot
+// serve metrics on stops it before it listens.
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -28,6 +29,7 @@
 #include "client_cpp/channel.h"
 #include "client_cpp/remote_env.h"
 #include "client_cpp/remote_vector_env.h"
+#include "gymrpc/v1/env_service.grpc.pb.h"
 #include "tests/integration/child_process.h"
 #include "tests/integration/http_get.h"
 #include "tests/integration/metrics_server.h"
@@ -107,6 +109,55 @@ TEST(MetricsScrapeTest, AScrapeShowsTheLoadByTokenNumberAndNeverTheToken) {
 
   ASSERT_TRUE((*cart_pole)->Close().ok());
   ASSERT_TRUE((*taxis)->Close().ok());
+  EXPECT_EQ((*server)->Stop(), 0);
+}
+
+// The status a Lease call ends with when the server refuses it (it sends no lease then).
+grpc::Status RefusedLease(v1::EnvService::Stub& stub) {
+  grpc::ClientContext context;
+  std::unique_ptr<grpc::ClientReader<v1::LeaseResponse>> reader =
+      stub.Lease(&context, v1::LeaseRequest());
+  v1::LeaseResponse lease;
+  if (reader->Read(&lease)) return grpc::Status(grpc::StatusCode::INTERNAL, "a lease was opened");
+  return reader->Finish();
+}
+
+TEST(MetricsScrapeTest, LeasesRefusedForWantOfATokenOrBeyondMaxEnvsAreCounted) {
+  ScratchDir dir("gymrpc_metrics_endpoint_test");
+  const std::string tokens = dir.Path("tokens");
+  std::ofstream(tokens) << kFirstToken << "\n";
+  absl::StatusOr<std::unique_ptr<MetricsServer>> server =
+      MetricsServer::Start({"--auth_token_file=" + tokens, "--max_envs=1"});
+  ASSERT_TRUE(server.ok()) << server.status();
+
+  const auto stub = v1::EnvService::NewStub(
+      client::MakeChannel((*server)->target(), {.auth_token = kFirstToken}));
+  grpc::ClientContext held_context;
+  std::unique_ptr<grpc::ClientReader<v1::LeaseResponse>> held =
+      stub->Lease(&held_context, v1::LeaseRequest());
+  v1::LeaseResponse lease;
+  ASSERT_TRUE(held->Read(&lease));
+  EXPECT_EQ(RefusedLease(*stub).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  const auto no_token = v1::EnvService::NewStub(client::MakeChannel((*server)->target()));
+  EXPECT_EQ(RefusedLease(*no_token).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+
+  absl::StatusOr<HttpResponse> scrape = HttpGet((*server)->metrics_target(), "/metrics");
+  ASSERT_TRUE(scrape.ok()) << scrape.status();
+  ASSERT_EQ(scrape->status, 200) << scrape->body;
+  const std::string& text = scrape->body;
+  EXPECT_EQ(
+      ValueOf(
+          text,
+          R"(gymrpc_refusals_total{client="token 1",code="RESOURCE_EXHAUSTED",reason="max_envs"})"),
+      1);
+  EXPECT_EQ(
+      ValueOf(text, R"(gymrpc_refusals_total{code="UNAUTHENTICATED",reason="auth_token_file"})"),
+      1);
+
+  held_context.TryCancel();
+  while (held->Read(&lease)) {
+  }
+  EXPECT_EQ(held->Finish().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_EQ((*server)->Stop(), 0);
 }
 

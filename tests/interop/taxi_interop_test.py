@@ -96,6 +96,10 @@ class ServerProcess:
                                f"{line!r}")
         return line[len(self.LISTENING_PREFIX):]
 
+    @property
+    def pid(self):
+        return self._process.pid
+
     def stop(self):
         """Sends SIGTERM and returns the exit code.
 
@@ -270,7 +274,8 @@ class TaxiInteropTest(unittest.TestCase):
         self.assertEqual(taxi.max_episode_steps, 200)
         self.assertTrue(taxi.HasField("reward_threshold"))
         self.assertEqual(taxi.reward_threshold, 8.0)
-        self.assertEqual(list(taxi.render_modes), ["ansi"])
+        self.assertEqual(list(taxi.render_modes), ["ansi", "rgb_array"])
+        self.assertEqual(taxi.render_fps, 4)  # Gymnasium's metadata["render_fps"]
         self.assertTrue(taxi.has_transition_model)
 
     def test_reset_seeds_like_gymnasium(self):
