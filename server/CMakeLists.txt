@@ -10,6 +10,7 @@ add_library(gymrpc_server_lib
   metrics.cc
   metrics_endpoint.cc
   metrics_process.cc
+  request_bytes.cc
   session_call.cc
   session_store.cc
 )

@@ -1,5 +1,9 @@
 #include "server/lease_call.h"
 
+#include <string>
+#include <utility>
+
+#include "server/request_bytes.h"
 #include "wire/convert.h"
 
 namespace gymrpc::server {
@@ -13,7 +17,7 @@ LeaseCall::LeaseCall(IoQueue& io, const LeaseServices& services)
   io_.CallBegins();
   // Before the call starts, as gRPC requires; its tag comes back only for a call that started.
   context_.AsyncNotifyWhenDone(done_.tag());
-  services_.service.RequestLease(&context_, &request_, &writer_, io_.queue(), io_.queue(),
+  services_.service.RequestLease(&context_, &request_bytes_, &writer_, io_.queue(), io_.queue(),
                                  started_.tag());
 }
 
@@ -37,11 +41,21 @@ void LeaseCall::OnStarted(bool ok) {
     if (services_.metrics != nullptr) services_.metrics->Refused(Refusal::kAuthTokenFile, "");
     return Finish(wire::ToGrpcStatus(caller.status()));
   }
-  const absl::Status opened = services_.handlers.OpenLease(*caller, &response_);
+  v1::LeaseRequest request;
+  const absl::Status parsed = ParseRequest(request_bytes_, services_.max_request_bytes, request);
+  request_bytes_.Clear();
+  if (!parsed.ok()) return Finish(wire::ToGrpcStatus(parsed));
+  v1::LeaseResponse response;
+  const absl::Status opened = services_.handlers.OpenLease(*caller, &response);
   if (!opened.ok()) return Finish(wire::ToGrpcStatus(opened));
-  lease_id_ = response_.lease_id();
+  lease_id_ = response.lease_id();
+  // Set first, so that Finish ends the lease should its answer not serialize.
+  if (const absl::Status serialized = SerializeResponse(response, &response_bytes_);
+      !serialized.ok()) {
+    return Finish(wire::ToGrpcStatus(serialized));
+  }
   writing_ = true;
-  writer_.Write(response_, written_.tag());
+  writer_.Write(response_bytes_, written_.tag());
 }
 
 void LeaseCall::OnWritten(bool ok) {
@@ -63,8 +77,14 @@ void LeaseCall::OnDone(bool) {
 
 void LeaseCall::Finish(const grpc::Status& status) {
   if (!lease_id_.empty()) {
-    services_.handlers.EndLease(lease_id_);
+    EnvHandlers& handlers = services_.handlers;
+    std::string lease_id = std::move(lease_id_);
     lease_id_.clear();
+    if (services_.slow_calls == nullptr) {
+      handlers.EndLease(lease_id);
+    } else {
+      services_.slow_calls->Run([&handlers, lease_id] { handlers.EndLease(lease_id); });
+    }
   }
   if (finish_started_ || finish_pending_) return;
   if (writing_) {

@@ -1,16 +1,21 @@
 // LeaseCall: serves one Lease call (proto/gymrpc/v1/env_service.proto) on the async API. It
 // opens a lease for the client, writes its id, and then only waits: for the client to cancel
 // the call, for the client's connection to go away, or for the server to drain. Whichever comes
-// first ends the lease, which closes the environments made with it (EnvHandlers::EndLease). All
-// of it runs on the io thread of its queue.
+// first ends the lease, which closes the environments made with it (EnvHandlers::EndLease, on
+// the slow-call pool). The rest runs on the io thread of its queue.
 //
 // A lease is not a call in flight for the drain (CallTracker): it would never finish by itself,
 // so the drain ends it at once, with UNAVAILABLE, rather than waiting for it.
+//
+// Its request arrives as bytes and is parsed here (request_bytes.h), as every EnvService
+// request is: bytes that are no LeaseRequest, or over --max_message_bytes, end the call with
+// that error and open no lease.
 #ifndef GYMRPC_SERVER_LEASE_CALL_H_
 #define GYMRPC_SERVER_LEASE_CALL_H_
 
 #include <grpcpp/grpcpp.h>
 
+#include <cstddef>
 #include <string>
 
 #include "gymrpc/v1/env_service.grpc.pb.h"
@@ -20,15 +25,22 @@
 #include "server/env_handlers.h"
 #include "server/io_queue.h"
 #include "server/metrics.h"
+#include "server/raw_env_service.h"
+#include "server/slow_call_pool.h"
 
 namespace gymrpc::server {
 
 // What a Lease call needs from the server; must outlive its calls.
 struct LeaseServices {
-  v1::EnvService::AsyncService& service;
+  RawEnvService& service;
   EnvHandlers& handlers;
   const Authenticator& authenticator;
   const CallTracker& tracker;
+  // The largest request a call answers (--max_message_bytes).
+  size_t max_request_bytes;
+  // Where a lease's environments are closed, as Close closes one (slow_call_pool.h): freeing
+  // them must not hold up the io thread's steps. Null: on the io thread.
+  SlowCallPool* slow_calls = nullptr;
   // Counts the calls refused for want of a token; null: nothing is counted.
   ServerMetrics* metrics = nullptr;
 };
@@ -60,9 +72,9 @@ class LeaseCall {
   IoQueue& io_;
   const LeaseServices& services_;
   grpc::ServerContext context_;
-  v1::LeaseRequest request_;
-  v1::LeaseResponse response_;
-  grpc::ServerAsyncWriter<v1::LeaseResponse> writer_;
+  grpc::ByteBuffer request_bytes_;
+  grpc::ByteBuffer response_bytes_;
+  grpc::ServerAsyncWriter<grpc::ByteBuffer> writer_;
   std::string lease_id_;  // empty until the lease is open, and again once it ended
   MemberEvent<LeaseCall> started_{this, &LeaseCall::OnStarted};
   MemberEvent<LeaseCall> written_{this, &LeaseCall::OnWritten};

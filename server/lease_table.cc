@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "common/message_text.h"
 #include "glog/logging.h"
 
 namespace gymrpc::server {
@@ -16,12 +17,6 @@ std::string NewLeaseId() {
   std::string id;
   for (int i = 0; i < 4; ++i) absl::StrAppend(&id, absl::Hex(device(), absl::kZeroPad8));
   return id;
-}
-
-// Echo at most this much of a client's lease id in a message.
-std::string Shorten(const std::string& id) {
-  constexpr size_t kMax = 64;
-  return id.size() <= kMax ? id : absl::StrCat(id.substr(0, kMax), "...");
 }
 
 }  // namespace
@@ -45,13 +40,13 @@ absl::StatusOr<std::string> LeaseTable::Open(const std::string& owner) {
 absl::Status LeaseTable::CheckLocked(const std::string& lease_id, const std::string& owner) const {
   const auto it = leases_.find(lease_id);
   if (it == leases_.end()) {
-    return absl::NotFoundError(absl::StrCat("no open lease has id '", Shorten(lease_id),
+    return absl::NotFoundError(absl::StrCat("no open lease has id '", ShortForMessage(lease_id),
                                             "': the lease ended (its Lease call is over) or was "
                                             "never opened; open a new one"));
   }
   if (it->second.owner != owner) {
     return absl::PermissionDeniedError(
-        absl::StrCat("lease ", Shorten(lease_id),
+        absl::StrCat("lease ", ShortForMessage(lease_id),
                      " belongs to another client: only the client that opened it (with its "
                      "token) may make environments with it"));
   }

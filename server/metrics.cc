@@ -25,10 +25,18 @@ const char* ReasonLabel(Refusal refusal) {
       return "max_envs";
     case Refusal::kMaxEnvsPerClient:
       return "max_envs_per_client";
+    case Refusal::kMaxEnvBytes:
+      return "max_env_bytes";
+    case Refusal::kMaxEnvBytesPerClient:
+      return "max_env_bytes_per_client";
     case Refusal::kMaxVectorCopies:
       return "max_vector_copies";
     case Refusal::kMaxStreams:
       return "max_streams";
+    case Refusal::kMaxStreamsPerClient:
+      return "max_streams_per_client";
+    case Refusal::kMaxMessageBytes:
+      return "max_message_bytes";
     case Refusal::kAuthTokenFile:
       return "auth_token_file";
   }
@@ -94,7 +102,9 @@ ServerMetrics::ServerMetrics()
                     .Name("gymrpc_refusals_total")
                     .Help("Calls refused by a limit or for want of a token, by gRPC status "
                           "code, reason (the flag: max_envs, max_envs_per_client, "
-                          "max_vector_copies, max_streams, auth_token_file) and client identity.")
+                          "max_env_bytes, max_env_bytes_per_client, max_vector_copies, "
+                          "max_streams, max_streams_per_client, max_message_bytes, "
+                          "auth_token_file) and client identity.")
                     .Register(*registry_)),
       session_streams_(prometheus::BuildGauge()
                            .Name("gymrpc_session_streams")

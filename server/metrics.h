@@ -79,8 +79,14 @@ class RpcMetrics {
 enum class Refusal {
   kMaxEnvs,
   kMaxEnvsPerClient,
+  kMaxEnvBytes,
+  kMaxEnvBytesPerClient,
   kMaxVectorCopies,
   kMaxStreams,
+  kMaxStreamsPerClient,
+  // A request over --max_message_bytes that the server read (up to twice the limit; gRPC ends
+  // the call of a larger one unread, uncounted).
+  kMaxMessageBytes,
   // No token, or not one of --auth_token_file's.
   kAuthTokenFile,
 };
