@@ -83,15 +83,6 @@ absl::StatusOr<VectorResetResult> VectorEnv::Reset(std::optional<uint64_t> seed,
                                                    const Struct& options,
                                                    const std::vector<bool>* mask) {
   const auto n = static_cast<size_t>(num_envs());
-  if (mask != nullptr) {
-    if (mask->size() != n) {
-      return absl::InvalidArgumentError(absl::StrCat("the reset mask has ", mask->size(),
-                                                     " entries, but there are ", n, " copies"));
-    }
-    if (std::none_of(mask->begin(), mask->end(), [](bool b) { return b; })) {
-      return absl::InvalidArgumentError("the reset mask marks no copy: mark at least one");
-    }
-  }
   // Copy i's seed is seed + i, which must not wrap: seed 2^64 - 1 would give copy 1 the seed 0,
   // the same episodes as another run's seed 0, where Gymnasium refuses a seed it cannot take.
   if (seed.has_value() && *seed > std::numeric_limits<uint64_t>::max() - (n - 1)) {
@@ -100,6 +91,34 @@ absl::StatusOr<VectorResetResult> VectorEnv::Reset(std::optional<uint64_t> seed,
                                                    "seed may be at most 2^64 - ",
                                                    n, " = ",
                                                    std::numeric_limits<uint64_t>::max() - (n - 1)));
+  }
+  std::vector<std::optional<uint64_t>> copy_seeds(n);
+  for (size_t i = 0; seed.has_value() && i < n; ++i) copy_seeds[i] = *seed + i;
+  return ResetCopies(copy_seeds, options, mask);
+}
+
+absl::StatusOr<VectorResetResult> VectorEnv::ResetEach(const std::vector<uint64_t>& seeds,
+                                                       const Struct& options,
+                                                       const std::vector<bool>* mask) {
+  if (seeds.size() != envs_.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(seeds.size(), " seeds for ", envs_.size(), " copies: give one seed per copy"));
+  }
+  return ResetCopies({seeds.begin(), seeds.end()}, options, mask);
+}
+
+absl::StatusOr<VectorResetResult> VectorEnv::ResetCopies(
+    const std::vector<std::optional<uint64_t>>& copy_seeds, const Struct& options,
+    const std::vector<bool>* mask) {
+  const auto n = static_cast<size_t>(num_envs());
+  if (mask != nullptr) {
+    if (mask->size() != n) {
+      return absl::InvalidArgumentError(absl::StrCat("the reset mask has ", mask->size(),
+                                                     " entries, but there are ", n, " copies"));
+    }
+    if (std::none_of(mask->begin(), mask->end(), [](bool b) { return b; })) {
+      return absl::InvalidArgumentError("the reset mask marks no copy: mark at least one");
+    }
   }
   auto selected = [mask](size_t i) { return mask == nullptr || (*mask)[i]; };
   VectorResetResult result;
@@ -110,9 +129,7 @@ absl::StatusOr<VectorResetResult> VectorEnv::Reset(std::optional<uint64_t> seed,
       [&](int64_t i) {
         const auto c = static_cast<size_t>(i);
         if (!selected(c)) return;
-        const std::optional<uint64_t> copy_seed =
-            seed.has_value() ? std::optional<uint64_t>(*seed + c) : std::nullopt;
-        absl::StatusOr<ResetResult> r = envs_[c]->Reset(copy_seed, options);
+        absl::StatusOr<ResetResult> r = envs_[c]->Reset(copy_seeds[c], options);
         if (!r.ok()) {
           statuses[c] = r.status();
           return;

@@ -105,6 +105,11 @@ class VectorEnv {
   // Resets every copy, or those `mask` marks (N entries), copy i with seed + i.
   absl::StatusOr<VectorResetResult> Reset(std::optional<uint64_t> seed, const Struct& options,
                                           const std::vector<bool>* mask = nullptr);
+  // The same, copy i with seeds[i] (N entries: a list of seeds, as Gymnasium's reset(seed=[...])
+  // takes).
+  absl::StatusOr<VectorResetResult> ResetEach(const std::vector<uint64_t>& seeds,
+                                              const Struct& options,
+                                              const std::vector<bool>* mask = nullptr);
   // Steps every copy with its row of `actions`, autoresetting as autoreset_mode() says.
   absl::StatusOr<VectorStepResult> Step(const Tensor& actions);
 
@@ -121,6 +126,10 @@ class VectorEnv {
   }
 
  private:
+  // Reset and ResetEach: copy i with copy_seeds[i] (N entries).
+  absl::StatusOr<VectorResetResult> ResetCopies(
+      const std::vector<std::optional<uint64_t>>& copy_seeds, const Struct& options,
+      const std::vector<bool>* mask);
   enum class Phase { kNeedsReset, kRunning, kEnded };
   struct CopyStep;
 

@@ -271,9 +271,16 @@ absl::Status EnvHandlers::VectorResetHandle(const std::string& caller, const std
   const std::optional<uint64_t> seed =
       request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
   const std::vector<bool> mask(request.reset_mask().begin(), request.reset_mask().end());
+  const std::vector<bool>* reset_mask = mask.empty() ? nullptr : &mask;
+  if (request.seeds_size() > 0 && seed.has_value()) {
+    return absl::InvalidArgumentError(
+        "VectorReset takes either seed (copy i with seed + i) or seeds (one per copy), not both");
+  }
+  const std::vector<uint64_t> seeds(request.seeds().begin(), request.seeds().end());
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(VectorResetResult result,
-                   vector_env->Reset(seed, options, mask.empty() ? nullptr : &mask));
+                   seeds.empty() ? vector_env->Reset(seed, options, reset_mask)
+                                 : vector_env->ResetEach(seeds, options, reset_mask));
   wire::VectorResetResultToProto(result, session->pack_infos, response);
   return absl::OkStatus();
 }

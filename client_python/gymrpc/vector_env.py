@@ -164,11 +164,13 @@ class RemoteVectorEnv(compat.VectorEnv):
             super().reset(seed=int(seed))
         wire_options = structs.to_struct(options, "options")
         answers = []
-        for base_seed, group_mask in groups:
+        for seeds, group_mask in groups:
             request = env_service_pb2.VectorResetRequest(handle=self._handle,
                                                          options=wire_options)
-            if base_seed is not None:
-                request.seed = base_seed
+            if isinstance(seeds, list):
+                request.seeds.extend(seeds)
+            elif seeds is not None:
+                request.seed = seeds
             if group_mask is not None:
                 request.reset_mask.extend(group_mask.tolist())
             response = self._call("vector_reset", request)
@@ -237,27 +239,27 @@ class RemoteVectorEnv(compat.VectorEnv):
         self._seeded = False
 
     def _seed_groups(self, seed: Any, mask: np.ndarray | None) -> list[tuple[
-            int | None, np.ndarray | None]]:
-        """The VectorReset calls that give each copy its seed: (base seed, mask) pairs, since
-        the server seeds copy i with base + i (wrapping around 2**64). One call for an int, for
-        None, and for a list [s, s + 1, ...]; otherwise one per base the list needs (copies
-        whose seed is None reset together, unseeded)."""
+            int | list[int] | None, np.ndarray | None]]:
+        """The VectorReset calls that give each copy its seed, as (seed, mask) pairs: an int
+        (copy i with seed + i) or None for an int or no seed; for a list, the copies it seeds
+        in one call with their seeds, and those whose entry is None in another, unseeded."""
         if seed is None or isinstance(seed, (int, np.integer)):
             return [(check_seed(seed), mask)]
         seeds = list(seed)
         if len(seeds) != self.num_envs:
             raise ValueError(f"{len(seeds)} seeds for {self.num_envs} copies")
+        checked = [check_seed(copy_seed) for copy_seed in seeds]
         selected = np.ones(self.num_envs, dtype=np.bool_) if mask is None else mask
-        bases: dict[int | None, np.ndarray] = {}
-        for index, copy_seed in enumerate(seeds):
-            if not selected[index]:
-                continue
-            checked = check_seed(copy_seed)
-            key = None if checked is None else (checked - index) % 2**64
-            bases.setdefault(key, np.zeros(self.num_envs, dtype=np.bool_))[index] = True
-        if len(bases) == 1 and mask is None:
-            return [(next(iter(bases)), None)]
-        return list(bases.items())
+        seeded = selected & np.array([s is not None for s in checked], dtype=np.bool_)
+        unseeded = selected & ~seeded
+        # A copy the call leaves alone ignores its entry of the list.
+        wire_seeds = [0 if s is None else s for s in checked]
+        groups: list[tuple[int | list[int] | None, np.ndarray | None]] = []
+        if seeded.any():
+            groups.append((wire_seeds, None if seeded.all() else seeded))
+        if unseeded.any():
+            groups.append((None, None if unseeded.all() else unseeded))
+        return groups
 
     def _batch_infos(self, response: Any) -> dict[str, Any]:
         """The batched infos of a VectorReset or VectorStep answer: the keys left per copy

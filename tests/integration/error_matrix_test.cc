@@ -436,6 +436,24 @@ std::vector<Case> Cases() {
          return Call(&Stub::VectorReset, s, r);
        },
        kInvalid, "at most 2^64 - 2"},
+      {"VectorReset: a seed per copy, but one too few",
+       [](Stub& s, const Handles& h) {
+         v1::VectorResetRequest r;
+         r.set_handle(h.vector_taxi);
+         r.add_seeds(7);
+         return Call(&Stub::VectorReset, s, r);
+       },
+       kInvalid, "1 seeds for 2 copies"},
+      {"VectorReset: both seed and seeds",
+       [](Stub& s, const Handles& h) {
+         v1::VectorResetRequest r;
+         r.set_handle(h.vector_taxi);
+         r.set_seed(1);
+         r.add_seeds(7);
+         r.add_seeds(8);
+         return Call(&Stub::VectorReset, s, r);
+       },
+       kInvalid, "not both"},
       {"VectorReset: a mask of the wrong length",
        [](Stub& s, const Handles& h) {
          v1::VectorResetRequest r;

@@ -9,8 +9,10 @@ server binary.
 """
 
 import os
+import pathlib
 import pickle
 import signal
+import time
 import unittest
 
 import grpc
@@ -19,6 +21,20 @@ import numpy as np
 import gymrpc
 import gymnasium_reference as reference
 from python_client_test import ServerTestCase
+
+
+def stop_process(pid):
+    """SIGSTOPs `pid` and waits until every thread of it is stopped: kill() returns before a
+    thread running on another core has stopped, and that thread could still answer a call."""
+    os.kill(pid, signal.SIGSTOP)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        states = [(task / "stat").read_text().rsplit(")", 1)[1].split()[0]
+                  for task in pathlib.Path(f"/proc/{pid}/task").iterdir()]
+        if all(state in "tT" for state in states):
+            return
+        time.sleep(0.001)
+    raise AssertionError(f"process {pid} did not stop within 10 s")
 
 
 class TransportTest(ServerTestCase):
@@ -57,7 +73,7 @@ class TransportTest(ServerTestCase):
         server = gymrpc.Connection(self.target, timeout=0.5)
         env = gymrpc.make("Taxi-v3", server)
         env.reset(seed=0)
-        os.kill(self.server.pid, signal.SIGSTOP)
+        stop_process(self.server.pid)
         try:
             self.assert_error(gymrpc.DeadlineExceededError, grpc.StatusCode.DEADLINE_EXCEEDED,
                               ["Step on Taxi-v3", "in time"], env.step, 0)

@@ -276,6 +276,32 @@ TEST(VectorEnvResetTest, ASeedThatWouldWrapForSomeCopyIsRefusedAndChangesNothing
   EXPECT_EQ(RowOf(largest->observations, 2), MakeSingle("Taxi-v3")->Reset(kMax, {})->observation);
 }
 
+// A list of seeds, one per copy, takes any uint64 for any copy (Gymnasium's reset(seed=[...])),
+// with a mask too; a list of another length is refused and changes nothing.
+TEST(VectorEnvResetTest, EachCopyTakesItsOwnSeedFromAList) {
+  constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
+  auto vec = MakeVec("Taxi-v3", 3);
+  absl::StatusOr<VectorResetResult> listed = vec->ResetEach({kMax, 0, kMax}, {});
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  const Tensor largest = MakeSingle("Taxi-v3")->Reset(kMax, {})->observation;
+  EXPECT_EQ(RowOf(listed->observations, 0), largest);
+  EXPECT_EQ(RowOf(listed->observations, 1), MakeSingle("Taxi-v3")->Reset(0, {})->observation);
+  EXPECT_EQ(RowOf(listed->observations, 2), largest);
+
+  const std::vector<bool> middle = {false, true, false};
+  absl::StatusOr<VectorResetResult> masked = vec->ResetEach({1, kMax, 2}, {}, &middle);
+  ASSERT_TRUE(masked.ok()) << masked.status();
+  EXPECT_EQ(RowOf(masked->observations, 0), largest);
+  EXPECT_EQ(RowOf(masked->observations, 1), largest);
+
+  absl::StatusOr<VectorStepResult> before = vec->Step(Ints({0, 0, 0}));
+  ASSERT_TRUE(before.ok()) << before.status();
+  const absl::Status short_list = vec->ResetEach({1, 2}, {}).status();
+  EXPECT_EQ(short_list.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(short_list.message()), HasSubstr("2 seeds for 3 copies"));
+  EXPECT_TRUE(vec->Step(Ints({0, 0, 0})).ok());
+}
+
 // Options reach every copy, copy i exactly as a single environment reset with seed + i and
 // the same options; each copy refuses bad ones as a single environment does, the wrapper's
 // checks and the environment's own alike, and the refused Reset changes nothing.
