@@ -31,6 +31,7 @@ EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, 
       authenticator_(authenticator),
       options_(options),
       tracker_(options.max_streams, options.max_streams_per_client, options.metrics),
+      health_(options.max_request_bytes),
       slow_calls_(options.slow_call_threads) {
   CHECK_GE(options_.io_threads, 1);
   using Service = RawEnvService;

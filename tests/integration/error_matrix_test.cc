@@ -285,6 +285,16 @@ std::vector<Case> Cases() {
                         absl::StrCat("\x0a\x90\x4e", std::string(10000, 'X')));
        },
        kNotFound, "(10000 bytes)"},
+      {"Health Watch: malformed bytes",
+       [](Stub&, const Handles& h) {
+         return RawCall(h, "/grpc.health.v1.Health/Watch", "\xff\xff\xff");
+       },
+       kInvalid, "not a valid grpc.health.v1.HealthCheckRequest"},
+      {"Health Watch: a service name that is not UTF-8",
+       [](Stub&, const Handles& h) {
+         return RawCall(h, "/grpc.health.v1.Health/Watch", "\x0a\x02\xc3\x28");
+       },
+       kInvalid, "service holds a string that is not valid UTF-8"},
       {"Step: a truncated request",
        [](Stub&, const Handles& h) {
          v1::StepRequest request;
