@@ -24,6 +24,11 @@ namespace gymrpc::envs {
 // the spec, OrderEnforcing refuses Render without one, and a spec declares at most one, so the
 // environment always draws in that one.
 using EnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(const Kwargs& kwargs)>;
+// The same for an environment that draws in several render modes (Taxi's "ansi" and
+// "rgb_array"): it is told the one it was made with, already checked against the spec ("" for
+// none).
+using RenderingEnvFactory = std::function<absl::StatusOr<std::unique_ptr<Env>>(
+    const Kwargs& kwargs, const std::string& render_mode)>;
 
 class Registry {
  public:
@@ -32,6 +37,8 @@ class Registry {
   // the spec's kwargs and reset options that declare no size limit get the defaults
   // (kDefaultMaxItems, kDefaultMaxStringBytes), which List then shows.
   absl::Status Register(EnvSpec spec, EnvFactory factory);
+  // As above, for a factory told its render mode: the spec may declare any number of them.
+  absl::Status Register(EnvSpec spec, RenderingEnvFactory factory);
 
   // Every spec, ordered by id.
   std::vector<const EnvSpec*> List() const;
@@ -53,7 +60,7 @@ class Registry {
  private:
   struct Entry {
     EnvSpec spec;
-    EnvFactory factory;
+    RenderingEnvFactory factory;
   };
   std::map<std::string, Entry, std::less<>> entries_;
 };

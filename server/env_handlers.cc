@@ -45,6 +45,7 @@ EnvHandlers::EnvHandlers(const envs::Registry& registry, SessionStore& sessions,
                          int max_vector_copies, ServerMetrics* metrics)
     : registry_(registry),
       sessions_(sessions),
+      leases_(sessions, sessions.max_sessions()),
       pool_(pool),
       max_vector_copies_(max_vector_copies),
       metrics_(metrics) {
@@ -73,6 +74,8 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
         "(ListEnvs lists them all)");
   }
   ASSIGN_OR_RETURN(const EnvSpec* spec, registry_.Find(request.env_id()));
+  // Refused before the environment is made, not after.
+  if (!request.lease_id().empty()) RETURN_IF_ERROR(leases_.Check(request.lease_id(), caller));
   std::optional<int> max_episode_steps = spec->max_episode_steps;
   if (request.has_max_episode_steps()) max_episode_steps = request.max_episode_steps();
   const Struct kwargs = wire::StructFromProto(request.kwargs());
@@ -94,10 +97,32 @@ absl::Status EnvHandlers::Make(const std::string& caller, const v1::MakeRequest&
                    registry_.Make(spec->id, kwargs, request.render_mode(), max_episode_steps));
   SpecToProto(*spec, *env, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec->id, std::move(env), caller, held_bytes));
+  RETURN_IF_ERROR(BindToLease(caller, request, handle));
   VLOG(1) << "made " << spec->id << " " << handle;
   response->set_handle(std::move(handle));
   return absl::OkStatus();
 }
+
+absl::Status EnvHandlers::BindToLease(const std::string& caller, const v1::MakeRequest& request,
+                                      const std::string& handle) {
+  if (request.lease_id().empty()) return absl::OkStatus();
+  const absl::Status bound = leases_.Bind(request.lease_id(), caller, handle);
+  if (!bound.ok()) sessions_.Remove(handle, caller).IgnoreError();
+  return bound;
+}
+
+absl::Status EnvHandlers::OpenLease(const std::string& caller, v1::LeaseResponse* response) {
+  absl::StatusOr<std::string> lease_id = leases_.Open(caller);
+  // The table holds one lease per --max_envs environment: a full one is that limit's refusal.
+  if (absl::IsResourceExhausted(lease_id.status()) && metrics_ != nullptr) {
+    metrics_->Refused(Refusal::kMaxEnvs, caller);
+  }
+  RETURN_IF_ERROR(lease_id.status());
+  response->set_lease_id(*std::move(lease_id));
+  return absl::OkStatus();
+}
+
+void EnvHandlers::EndLease(const std::string& lease_id) { leases_.End(lease_id); }
 
 absl::Status EnvHandlers::Reset(const std::string& caller, const v1::ResetRequest& request,
                                 v1::ResetResponse* response) {
@@ -147,6 +172,7 @@ absl::Status EnvHandlers::MakeVector(const std::string& caller, const v1::MakeRe
                        /*has_transition_model=*/false, max_episode_steps, response->mutable_spec());
   ASSIGN_OR_RETURN(std::string handle, sessions_.Add(spec.id, std::move(vector_env), caller,
                                                      request.pack_infos(), held_bytes));
+  RETURN_IF_ERROR(BindToLease(caller, request, handle));
   VLOG(1) << "made " << num_envs << " x " << spec.id << " " << handle;
   response->set_handle(std::move(handle));
   response->set_num_envs(num_envs);
@@ -208,6 +234,7 @@ absl::Status EnvHandlers::Close(const std::string& caller, const v1::CloseReques
     return absl::InvalidArgumentError("handle is empty: pass the handle that Make returned");
   }
   RETURN_IF_ERROR(sessions_.Remove(request.handle(), caller));
+  leases_.Unbind(request.handle());
   VLOG(1) << "closed " << ShortForMessage(request.handle());
   return absl::OkStatus();
 }
@@ -244,9 +271,16 @@ absl::Status EnvHandlers::VectorResetHandle(const std::string& caller, const std
   const std::optional<uint64_t> seed =
       request.has_seed() ? std::optional<uint64_t>(request.seed()) : std::nullopt;
   const std::vector<bool> mask(request.reset_mask().begin(), request.reset_mask().end());
+  const std::vector<bool>* reset_mask = mask.empty() ? nullptr : &mask;
+  if (request.seeds_size() > 0 && seed.has_value()) {
+    return absl::InvalidArgumentError(
+        "VectorReset takes either seed (copy i with seed + i) or seeds (one per copy), not both");
+  }
+  const std::vector<uint64_t> seeds(request.seeds().begin(), request.seeds().end());
   std::lock_guard lock(session->mu);
   ASSIGN_OR_RETURN(VectorResetResult result,
-                   vector_env->Reset(seed, options, mask.empty() ? nullptr : &mask));
+                   seeds.empty() ? vector_env->Reset(seed, options, reset_mask)
+                                 : vector_env->ResetEach(seeds, options, reset_mask));
   wire::VectorResetResultToProto(result, session->pack_infos, response);
   return absl::OkStatus();
 }

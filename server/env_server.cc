@@ -17,6 +17,8 @@ EnvServer::IoThread::IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue
         // Over a copy, so that the loop does not depend on when a stream leaves the set.
         const std::vector<SessionCall*> sessions(io.sessions().begin(), io.sessions().end());
         for (SessionCall* session : sessions) session->EndIfIdle(CallTracker::Unavailable());
+        const std::vector<LeaseCall*> leases(io.leases().begin(), io.leases().end());
+        for (LeaseCall* lease : leases) lease->End(CallTracker::Unavailable());
       }),
       stop([this] {
         io.Stop();
@@ -29,6 +31,7 @@ EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, 
       authenticator_(authenticator),
       options_(options),
       tracker_(options.max_streams, options.max_streams_per_client, options.metrics),
+      health_(options.max_request_bytes),
       slow_calls_(options.slow_call_threads) {
   CHECK_GE(options_.io_threads, 1);
   using Service = RawEnvService;
@@ -70,6 +73,7 @@ EnvServer::EnvServer(EnvHandlers& handlers, const Authenticator& authenticator, 
             return wire::ToGrpcStatus(SerializeResponse(response, response_bytes));
           }});
   await_first_calls_.push_back([this](IoQueue& io) { SessionCall::Await(io, session_services_); });
+  await_first_calls_.push_back([this](IoQueue& io) { LeaseCall::Await(io, lease_services_); });
 }
 
 template <typename Request, typename Response, typename Handle>

@@ -17,8 +17,8 @@
 // they never hold up an io thread's steps.
 //
 // Draining (call_tracker.h): from StartDraining() on, the health service says NOT_SERVING, new
-// calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams are ended,
-// and the calls in flight finish; only then does Shutdown stop gRPC.
+// calls get UNAVAILABLE, which clients know to retry elsewhere, idle Session streams and Lease
+// calls are ended, and the calls in flight finish; only then does Shutdown stop gRPC.
 #ifndef GYMRPC_SERVER_ENV_SERVER_H_
 #define GYMRPC_SERVER_ENV_SERVER_H_
 
@@ -39,6 +39,7 @@
 #include "server/health_service.h"
 #include "server/idle_stream_sweep.h"
 #include "server/io_queue.h"
+#include "server/lease_call.h"
 #include "server/metrics.h"
 #include "server/raw_env_service.h"
 #include "server/session_call.h"
@@ -96,6 +97,7 @@ class EnvServer {
     IoThread(std::unique_ptr<grpc::ServerCompletionQueue> queue,
              std::chrono::milliseconds stream_idle_timeout);
     IoQueue io;
+    // Ends the idle Session streams and every Lease call of the queue.
     FunctionEvent end_idle_sessions;
     FunctionEvent stop;
     IdleStreamSweep idle_sweep;
@@ -129,6 +131,9 @@ class EnvServer {
                                           options_.max_request_bytes,
                                           options_.stream_idle_timeout,
                                           options_.metrics};
+  const LeaseServices lease_services_{
+      service_,     handlers_,       authenticator_, tracker_, options_.max_request_bytes,
+      &slow_calls_, options_.metrics};
   // The methods' descriptions, which their calls point to, and what awaits each one's first call
   // on a queue.
   std::vector<std::shared_ptr<void>> methods_;

@@ -15,6 +15,7 @@
 
 namespace gymrpc::server {
 
+class LeaseCall;
 class SessionCall;
 
 class IoQueue {
@@ -39,6 +40,8 @@ class IoQueue {
 
   // The live Session streams on this queue, which the drain ends.
   std::unordered_set<SessionCall*>& sessions() { return sessions_; }
+  // The live Lease calls on this queue, which the drain ends too.
+  std::unordered_set<LeaseCall*>& leases() { return leases_; }
 
   // Takes the next event off the queue and completes it; false once the queue is shut down and
   // empty.
@@ -58,6 +61,7 @@ class IoQueue {
   std::atomic<int> live_calls_ = 0;
   std::atomic<bool> stopping_ = false;
   std::unordered_set<SessionCall*> sessions_;
+  std::unordered_set<LeaseCall*> leases_;
 };
 
 }  // namespace gymrpc::server

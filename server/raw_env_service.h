@@ -13,8 +13,9 @@ using RawEnvService = v1::EnvService::WithRawMethod_ListEnvs<
     v1::EnvService::WithRawMethod_Make<v1::EnvService::WithRawMethod_Reset<
         v1::EnvService::WithRawMethod_Step<v1::EnvService::WithRawMethod_Render<
             v1::EnvService::WithRawMethod_Close<v1::EnvService::WithRawMethod_GetTransitionModel<
-                v1::EnvService::WithRawMethod_VectorReset<v1::EnvService::WithRawMethod_VectorStep<
-                    v1::EnvService::WithRawMethod_Session<v1::EnvService::Service>>>>>>>>>>;
+                v1::EnvService::WithRawMethod_VectorReset<
+                    v1::EnvService::WithRawMethod_VectorStep<v1::EnvService::WithRawMethod_Session<
+                        v1::EnvService::WithRawMethod_Lease<v1::EnvService::Service>>>>>>>>>>>;
 
 }  // namespace gymrpc::server
 

@@ -260,6 +260,19 @@ std::vector<Case> Cases() {
       {"Make: malformed bytes",
        [](Stub&, const Handles& h) { return RawCall(h, "Make", "\xff\xff\xff\xff"); }, kInvalid,
        "malformed bytes at offset 0"},
+      {"Make: unknown lease",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](v1::MakeRequest& r) { r.set_lease_id("no-such-lease"); });
+       },
+       kNotFound, "no open lease has id 'no-such-lease'"},
+      {"Make: a 10 KB lease id",
+       [](Stub& s, const Handles&) {
+         return Make(s, [](v1::MakeRequest& r) { r.set_lease_id(std::string(10000, 'L')); });
+       },
+       kNotFound, "(10000 bytes)"},
+      {"Lease: malformed bytes",
+       [](Stub&, const Handles& h) { return RawCall(h, "Lease", "\xff\xff\xff\xff"); }, kInvalid,
+       "malformed bytes at offset 0"},
       {"Health Check: malformed bytes",
        [](Stub&, const Handles& h) {
          return RawCall(h, "/grpc.health.v1.Health/Check", "\x0a\x09short");
@@ -272,6 +285,16 @@ std::vector<Case> Cases() {
                         absl::StrCat("\x0a\x90\x4e", std::string(10000, 'X')));
        },
        kNotFound, "(10000 bytes)"},
+      {"Health Watch: malformed bytes",
+       [](Stub&, const Handles& h) {
+         return RawCall(h, "/grpc.health.v1.Health/Watch", "\xff\xff\xff");
+       },
+       kInvalid, "not a valid grpc.health.v1.HealthCheckRequest"},
+      {"Health Watch: a service name that is not UTF-8",
+       [](Stub&, const Handles& h) {
+         return RawCall(h, "/grpc.health.v1.Health/Watch", "\x0a\x02\xc3\x28");
+       },
+       kInvalid, "service holds a string that is not valid UTF-8"},
       {"Step: a truncated request",
        [](Stub&, const Handles& h) {
          v1::StepRequest request;
@@ -423,6 +446,24 @@ std::vector<Case> Cases() {
          return Call(&Stub::VectorReset, s, r);
        },
        kInvalid, "at most 2^64 - 2"},
+      {"VectorReset: a seed per copy, but one too few",
+       [](Stub& s, const Handles& h) {
+         v1::VectorResetRequest r;
+         r.set_handle(h.vector_taxi);
+         r.add_seeds(7);
+         return Call(&Stub::VectorReset, s, r);
+       },
+       kInvalid, "1 seeds for 2 copies"},
+      {"VectorReset: both seed and seeds",
+       [](Stub& s, const Handles& h) {
+         v1::VectorResetRequest r;
+         r.set_handle(h.vector_taxi);
+         r.set_seed(1);
+         r.add_seeds(7);
+         r.add_seeds(8);
+         return Call(&Stub::VectorReset, s, r);
+       },
+       kInvalid, "not both"},
       {"VectorReset: a mask of the wrong length",
        [](Stub& s, const Handles& h) {
          v1::VectorResetRequest r;
