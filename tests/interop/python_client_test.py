@@ -4,7 +4,7 @@
 Gymnasium's API over the wire: what reset, step and render return and in which
 types, trajectories equal to Gymnasium's (its Taxi, CartPole and Pendulum
 rewritten in numpy, gymnasium_reference.py), errors that keep the server's
-status code and message, closing, tokens and TLS. Run by CTest
+status code and message, closing, tokens, TLS and a Unix-domain socket. Run by CTest
 (tests/interop/CMakeLists.txt), which sets PYTHONPATH to the built package and
 GYMRPC_SERVER to the server binary.
 """
@@ -498,6 +498,24 @@ class TlsTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             gymrpc.make("Taxi-v3", target, root_certificates=self.pem("ca.pem"),
                         certificate_chain=self.pem("client.pem"))
+
+
+
+class UnixSocketTest(unittest.TestCase):
+    """The client over a Unix-domain socket of a server started with --listen=unix:PATH."""
+
+    def test_a_seeded_taxi_episode_over_the_socket_is_gymnasiums(self):
+        directory = tempfile.mkdtemp(prefix="gymrpc-python-")
+        self.addCleanup(shutil.rmtree, directory, ignore_errors=True)
+        target = "unix:" + os.path.join(directory, "gymrpc.sock")
+        server = start_server(f"--listen={target}")
+        self.addCleanup(server.stop)
+        for streaming in (True, False):
+            env = gymrpc.make("Taxi-v3", target, streaming=streaming)
+            self.addCleanup(env.close)
+            taxi = reference.Taxi()
+            self.assertEqual(env.reset(seed=42)[0], taxi.reset(42)[0])
+            self.assertEqual(env.step(1)[:4], taxi.step(1)[:4])
 
 
 if __name__ == "__main__":
