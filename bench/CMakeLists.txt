@@ -96,6 +96,9 @@ if(GYMRPC_SYSTEM_PYTHON)
   add_test(NAME bench.wire_latency_smoke
            COMMAND ${smoke} --expect=unary_step/CartPole-v1 --expect=streaming_step/CartPole-v1
                    --expect=streaming_vs_unary_step/CartPole-v1
+                   --expect=unix_streaming_step/CartPole-v1
+                   --expect=unix_streaming_vs_unix_round_trip_step/CartPole-v1
+                   --expect=unix_vs_tcp_streaming_step/CartPole-v1
                    --expect=grpc_echo_unary/CartPole-v1 --expect=grpc_echo_stream/CartPole-v1
                    --expect=streaming_step_vs_grpc_echo/CartPole-v1
                    --expect=vector_step/CartPole-v1_x1 --expect=vector_step/CartPole-v1_x4

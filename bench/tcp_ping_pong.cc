@@ -4,6 +4,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -61,7 +62,33 @@ sockaddr_in Loopback(int port) {
   return address;
 }
 
+// InvalidArgument for a path longer than sun_path holds.
+absl::StatusOr<sockaddr_un> UnixAddress(const std::string& path) {
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  if (path.size() >= sizeof(address.sun_path)) {
+    return absl::InvalidArgumentError(absl::StrCat("the socket path ", path, " is longer than ",
+                                                   sizeof(address.sun_path) - 1, " bytes"));
+  }
+  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  return address;
+}
+
 }  // namespace
+
+absl::StatusOr<std::unique_ptr<PingPongServer>> PingPongServer::StartUnix(const std::string& path) {
+  absl::StatusOr<sockaddr_un> address = UnixAddress(path);
+  if (!address.ok()) return address.status();
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return ErrnoError("socket");
+  if (bind(fd, reinterpret_cast<const sockaddr*>(&*address), sizeof(*address)) != 0 ||
+      listen(fd, 1) != 0) {
+    absl::Status status = ErrnoError(absl::StrCat("bind/listen on ", path).c_str());
+    close(fd);
+    return status;
+  }
+  return std::unique_ptr<PingPongServer>(new PingPongServer(fd, 0, /*tcp=*/false));
+}
 
 absl::StatusOr<std::unique_ptr<PingPongServer>> PingPongServer::Start() {
   const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -74,11 +101,12 @@ absl::StatusOr<std::unique_ptr<PingPongServer>> PingPongServer::Start() {
     close(fd);
     return status;
   }
-  return std::unique_ptr<PingPongServer>(new PingPongServer(fd, ntohs(address.sin_port)));
+  return std::unique_ptr<PingPongServer>(
+      new PingPongServer(fd, ntohs(address.sin_port), /*tcp=*/true));
 }
 
-PingPongServer::PingPongServer(int listen_fd, int port)
-    : listen_fd_(listen_fd), port_(port), thread_([this] { Serve(); }) {}
+PingPongServer::PingPongServer(int listen_fd, int port, bool tcp)
+    : listen_fd_(listen_fd), port_(port), tcp_(tcp), thread_([this] { Serve(); }) {}
 
 PingPongServer::~PingPongServer() {
   {
@@ -107,7 +135,7 @@ void PingPongServer::Serve() {
       }
       connection_fd_ = fd;
     }
-    if (SetNoDelay(fd)) ServeConnection(fd);
+    if (!tcp_ || SetNoDelay(fd)) ServeConnection(fd);
     std::lock_guard<std::mutex> lock(connection_mutex_);
     connection_fd_ = -1;
     close(fd);
@@ -141,6 +169,20 @@ absl::StatusOr<std::unique_ptr<PingPongClient>> PingPongClient::Connect(int port
   if (connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0 ||
       !SetNoDelay(fd)) {
     absl::Status status = ErrnoError(absl::StrCat("connect to 127.0.0.1:", port).c_str());
+    close(fd);
+    return status;
+  }
+  return std::unique_ptr<PingPongClient>(new PingPongClient(fd));
+}
+
+absl::StatusOr<std::unique_ptr<PingPongClient>> PingPongClient::ConnectUnix(
+    const std::string& path) {
+  absl::StatusOr<sockaddr_un> address = UnixAddress(path);
+  if (!address.ok()) return address.status();
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return ErrnoError("socket");
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&*address), sizeof(*address)) != 0) {
+    absl::Status status = ErrnoError(absl::StrCat("connect to ", path).c_str());
     close(fd);
     return status;
   }

@@ -1,7 +1,8 @@
 // A raw TCP ping-pong on loopback: the floor under any RPC's round trip, used as the baseline
 // of the wire benchmarks. A server thread answers length-prefixed messages; a client sends one
 // and waits for the answer. Both sides set TCP_NODELAY, as gRPC does, so a small message leaves
-// at once instead of waiting for Nagle's algorithm.
+// at once instead of waiting for Nagle's algorithm. The same over a Unix-domain socket is the
+// floor of a same-host call on one (gymrpc-server --listen=unix:PATH).
 //
 // Wire format. Request: u32 payload length, u32 reply length, payload. Reply: u32 reply length,
 // reply. The reply length is the client's to choose, so a round trip can mirror an RPC whose
@@ -14,6 +15,7 @@
 #include <cstddef>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -26,6 +28,8 @@ namespace gymrpc::bench {
 class PingPongServer {
  public:
   static absl::StatusOr<std::unique_ptr<PingPongServer>> Start();
+  // Listens on a Unix-domain socket at `path` instead (a file it creates; port() is 0).
+  static absl::StatusOr<std::unique_ptr<PingPongServer>> StartUnix(const std::string& path);
   // Stops serving, also in the middle of a connection, and joins the thread.
   ~PingPongServer();
   PingPongServer(const PingPongServer&) = delete;
@@ -34,13 +38,14 @@ class PingPongServer {
   int port() const { return port_; }
 
  private:
-  PingPongServer(int listen_fd, int port);
+  PingPongServer(int listen_fd, int port, bool tcp);
   void Serve();
   // Answers messages on `fd` until the client closes it or the server stops.
   void ServeConnection(int fd);
 
   const int listen_fd_;
   const int port_;
+  const bool tcp_;
   std::atomic<bool> stopping_{false};
   // Keeps the destructor from shutting down a descriptor the server thread is closing. Taken
   // around accept and close only, never per message.
@@ -53,6 +58,7 @@ class PingPongServer {
 class PingPongClient {
  public:
   static absl::StatusOr<std::unique_ptr<PingPongClient>> Connect(int port);
+  static absl::StatusOr<std::unique_ptr<PingPongClient>> ConnectUnix(const std::string& path);
   ~PingPongClient();
   PingPongClient(const PingPongClient&) = delete;
   PingPongClient& operator=(const PingPongClient&) = delete;

@@ -30,24 +30,28 @@
 namespace gymrpc::bench {
 namespace {
 
-// `kind` Step (named "<kind>_step/<env_id>") against a raw round trip of its messages' sizes.
-absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::string& env_id,
-                                            const std::string& kind,
+// `kind` Step (named "<kind>_step/<env_id>") through the server at `target` against a raw round
+// trip of its messages' sizes on `ping_pong`, `transport` naming that baseline.
+absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::string& target,
+                                            PingPongClient& ping_pong, const std::string& transport,
+                                            const std::string& env_id, const std::string& kind,
                                             const client::MakeOptions& options,
-                                            double target_ratio_p50) {
+                                            std::optional<double> target_ratio_p50) {
   ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> step,
-                   RemoteStepProbe::Make(bench.server_target, env_id, options));
+                   RemoteStepProbe::Make(target, env_id, options));
   const size_t out = step->request_bytes();
   const size_t back = step->response_bytes();
-  const Probe round_trip{.run = [&] { return bench.ping_pong->RoundTrip(out, back); }};
+  const Probe round_trip{.run = [&] { return ping_pong.RoundTrip(out, back); }};
   ASSIGN_OR_RETURN(InterleavedSamples samples,
                    MeasureInterleaved(step->probe(), round_trip, bench.options));
   RETURN_IF_ERROR(step->Close());
   return LatencyFigure(
       absl::StrCat(kind, "_step/", env_id), std::move(samples),
-      absl::StrCat("raw TCP round trip on loopback, ", out, " B out, ", back, " B back"),
+      absl::StrCat("raw ", transport, " round trip, ", out, " B out, ", back, " B back"),
       target_ratio_p50);
 }
+
+constexpr char kTcp[] = "TCP on loopback";
 
 // The budget of a vector step: 2x the round trip plus 1.4x the in-process steps spread
 // over the cores.
@@ -76,11 +80,40 @@ v1::VectorStepResponse VectorStepResponseOf(const VectorStepResult& result) {
 }  // namespace
 
 absl::StatusOr<Figure> UnaryStepFigure(const WireBench& bench, const std::string& env_id) {
-  return StepAgainstRoundTrip(bench, env_id, "unary", {.streaming = false}, 2.0);
+  return StepAgainstRoundTrip(bench, bench.server_target, *bench.ping_pong, kTcp, env_id, "unary",
+                              {.streaming = false}, 2.0);
 }
 
 absl::StatusOr<Figure> StreamingStepFigure(const WireBench& bench, const std::string& env_id) {
-  return StepAgainstRoundTrip(bench, env_id, "streaming", {.streaming = true}, 1.3);
+  return StepAgainstRoundTrip(bench, bench.server_target, *bench.ping_pong, kTcp, env_id,
+                              "streaming", {.streaming = true}, 1.3);
+}
+
+absl::StatusOr<Figure> UnixStreamingStepFigure(const WireBench& bench, const std::string& env_id) {
+  return StepAgainstRoundTrip(bench, bench.unix_server_target, *bench.ping_pong, kTcp, env_id,
+                              "unix_streaming", {.streaming = true}, 1.3);
+}
+
+absl::StatusOr<Figure> UnixStreamingStepVsUnixRoundTripFigure(const WireBench& bench,
+                                                              const std::string& env_id) {
+  return StepAgainstRoundTrip(bench, bench.unix_server_target, *bench.unix_ping_pong, "Unix-socket",
+                              env_id, "unix_streaming_vs_unix_round_trip", {.streaming = true},
+                              std::nullopt);
+}
+
+absl::StatusOr<Figure> UnixVsTcpStreamingStepFigure(const WireBench& bench,
+                                                    const std::string& env_id) {
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> unix_step,
+                   RemoteStepProbe::Make(bench.unix_server_target, env_id, {.streaming = true}));
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> tcp_step,
+                   RemoteStepProbe::Make(bench.server_target, env_id, {.streaming = true}));
+  ASSIGN_OR_RETURN(InterleavedSamples samples,
+                   MeasureInterleaved(unix_step->probe(), tcp_step->probe(), bench.options));
+  RETURN_IF_ERROR(unix_step->Close());
+  RETURN_IF_ERROR(tcp_step->Close());
+  return LatencyFigure(absl::StrCat("unix_vs_tcp_streaming_step/", env_id), std::move(samples),
+                       "streaming Step over TCP on loopback, same server, environment and actions",
+                       std::nullopt);
 }
 
 absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,

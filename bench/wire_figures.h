@@ -20,6 +20,9 @@ struct WireBench {
   std::string server_target;
   // Connected to a PingPongServer on loopback: the baseline.
   PingPongClient* ping_pong = nullptr;
+  // The same server's --listen=unix:PATH, "unix:PATH", and a ping-pong on a Unix socket.
+  std::string unix_server_target;
+  PingPongClient* unix_ping_pong = nullptr;
   // The bare gRPC echo server (bench/grpc_echo_server.h), "127.0.0.1:PORT": gRPC's floor.
   std::string echo_target;
   InterleaveOptions options;
@@ -35,6 +38,20 @@ absl::StatusOr<Figure> UnaryStepFigure(const WireBench& bench, const std::string
 // against a raw round trip of the SessionRequest's and SessionResponse's sizes. Target: p50 at
 // most 1.3x the raw round trip.
 absl::StatusOr<Figure> StreamingStepFigure(const WireBench& bench, const std::string& env_id);
+
+// StreamingStepFigure over the server's Unix socket ("unix_streaming_step/<env_id>"), against
+// the same raw TCP round trip. Target: p50 at most 1.3x.
+absl::StatusOr<Figure> UnixStreamingStepFigure(const WireBench& bench, const std::string& env_id);
+
+// The same step against a raw round trip on a Unix socket: what gRPC costs above that floor. No
+// target.
+absl::StatusOr<Figure> UnixStreamingStepVsUnixRoundTripFigure(const WireBench& bench,
+                                                              const std::string& env_id);
+
+// Streaming Step over the Unix socket against streaming Step over TCP: what the socket saves.
+// No target.
+absl::StatusOr<Figure> UnixVsTcpStreamingStepFigure(const WireBench& bench,
+                                                    const std::string& env_id);
 
 // Streaming Step against unary Step, each on its own `env_id`: what the stream saves. No target.
 absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,

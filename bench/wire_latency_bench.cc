@@ -1,10 +1,15 @@
 // What a call to gymrpc-server costs over the wire, as ratios against a raw TCP round trip on
 // loopback measured in the same run (the machine is shared; absolute times drift, ratios much
-// less), what a bare gRPC echo costs, gRPC's floor, and what the server's Prometheus metrics
-// cost a step (metrics_figures.h). Starts the real gymrpc-server and the
+// less), what a bare gRPC echo costs, gRPC's floor, what a step costs over the server's
+// Unix-domain socket (--listen=unix:PATH, against the raw TCP and Unix round trips), and what
+// the server's Prometheus metrics cost a step (metrics_figures.h). Starts the real
+// gymrpc-server and the
 // echo server (bench/grpc_echo_server_main.cc) on 127.0.0.1, port 0, each a process of its own,
 // and prints one JSON object per figure on stdout (schema in bench/figure.h). Run:
 // build/bench/wire_latency_bench, or scripts/bench for the whole suite (bench/README.md).
+#include <stdlib.h>
+
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -40,7 +45,22 @@ int main(int argc, char** argv) {
       "[--vector_envs=ID,...] [--vector_sizes=N,...] [--vector_samples=N]");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
 
-  auto server = gymrpc::bench::StartBenchServer();
+  // The Unix sockets' directory, removed at the end.
+  char socket_dir_template[] = "/tmp/gymrpc-wire-bench.XXXXXX";
+  if (mkdtemp(socket_dir_template) == nullptr) {
+    std::cerr << "cannot make a directory for the Unix sockets\n";
+    return 1;
+  }
+  const std::filesystem::path socket_dir = socket_dir_template;
+  struct RemoveDir {
+    std::filesystem::path dir;
+    ~RemoveDir() {
+      std::error_code ignored;
+      std::filesystem::remove_all(dir, ignored);
+    }
+  } remove_socket_dir{socket_dir};
+  const std::string unix_target = "unix:" + (socket_dir / "gymrpc.sock").string();
+  auto server = gymrpc::bench::StartBenchServer({"--listen=" + unix_target});
   if (!server.ok()) {
     std::cerr << "cannot start gymrpc-server: " << server.status() << "\n";
     return 1;
@@ -67,9 +87,23 @@ int main(int argc, char** argv) {
     std::cerr << "cannot connect to the ping-pong server: " << ping_pong.status() << "\n";
     return 1;
   }
+  const std::string unix_ping_pong_path = (socket_dir / "ping-pong.sock").string();
+  auto unix_ping_pong_server = gymrpc::bench::PingPongServer::StartUnix(unix_ping_pong_path);
+  if (!unix_ping_pong_server.ok()) {
+    std::cerr << "cannot start the Unix ping-pong server: " << unix_ping_pong_server.status()
+              << "\n";
+    return 1;
+  }
+  auto unix_ping_pong = gymrpc::bench::PingPongClient::ConnectUnix(unix_ping_pong_path);
+  if (!unix_ping_pong.ok()) {
+    std::cerr << "cannot connect to the Unix ping-pong server: " << unix_ping_pong.status() << "\n";
+    return 1;
+  }
   const gymrpc::bench::WireBench bench{
       .server_target = (*server)->target(),
       .ping_pong = ping_pong->get(),
+      .unix_server_target = unix_target,
+      .unix_ping_pong = unix_ping_pong->get(),
       .echo_target = (*echo_server)->target(),
       .options = {.warmup = FLAGS_warmup, .samples = FLAGS_samples, .block = FLAGS_block},
   };
@@ -79,6 +113,9 @@ int main(int argc, char** argv) {
       [&] { return gymrpc::bench::UnaryStepFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::StreamingStepFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::StreamingVsUnaryStepFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::UnixStreamingStepFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::UnixStreamingStepVsUnixRoundTripFigure(bench, FLAGS_env); },
+      [&] { return gymrpc::bench::UnixVsTcpStreamingStepFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::GrpcEchoUnaryFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::GrpcEchoStreamFigure(bench, FLAGS_env); },
       [&] { return gymrpc::bench::StreamingStepVsGrpcEchoFigure(bench, FLAGS_env); },

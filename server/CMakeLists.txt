@@ -5,6 +5,7 @@ add_library(gymrpc_server_lib
   env_handlers.cc
   env_server.cc
   health_service.cc
+  listen_address.cc
   lease_call.cc
   lease_table.cc
   metrics.cc

@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "absl/algorithm/container.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
 #include "common/text_file.h"
 #include "common/thread_pool.h"
 #include "envs/physics/register_physics.h"
@@ -29,6 +29,7 @@
 #include "server/authenticator.h"
 #include "server/env_handlers.h"
 #include "server/env_server.h"
+#include "server/listen_address.h"
 #include "server/metrics.h"
 #include "server/metrics_endpoint.h"
 #include "server/metrics_process.h"
@@ -42,7 +43,9 @@ DEFINE_int32(port, 50051, "Port to listen on; 0 lets the kernel pick a free one.
 DEFINE_string(listen, "",
               "More addresses to listen on beside --host:--port, comma-separated: unix:PATH for "
               "a Unix-domain socket (clients on this machine skip TCP; the socket file's "
-              "permissions say who may connect, and a stale one is replaced), or HOST:PORT.");
+              "permissions say who may connect, and a stale one is replaced), or HOST:PORT. Each "
+              "prints a listening line of its own, after the --host:--port one (and the metrics "
+              "line).");
 DEFINE_int32(max_envs, 1024,
              "Maximum number of live environments, a vector environment counting its copies; "
              "Make beyond it fails.");
@@ -160,6 +163,10 @@ bool ValidFlags() {
     }
   };
   check(FLAGS_port >= 0 && FLAGS_port <= 65535, "--port must be in [0, 65535]");
+  if (!FLAGS_listen.empty()) {
+    const absl::Status listen = gymrpc::server::ParseListenAddresses(FLAGS_listen).status();
+    check(listen.ok(), std::string(listen.message()).c_str());
+  }
   check(FLAGS_max_envs > 0, "--max_envs must be positive");
   check(FLAGS_max_envs_per_client >= 0, "--max_envs_per_client must be >= 0");
   check(FLAGS_max_vector_copies > 0, "--max_vector_copies must be positive");
@@ -291,30 +298,33 @@ int main(int argc, char** argv) {
   const std::shared_ptr<grpc::ServerCredentials> credentials = ServerCredentials();
   if (credentials == nullptr) return EXIT_FAILURE;
   builder.AddListeningPort(HostPort(FLAGS_host, FLAGS_port), credentials, &port);
-  const std::vector<std::string> more_addresses =
-      absl::StrSplit(FLAGS_listen, ',', absl::SkipWhitespace());
+  // --listen's addresses, with the same credentials; ValidFlags checked the flag.
+  const std::vector<gymrpc::server::ListenAddress> more_addresses =
+      FLAGS_listen.empty() ? std::vector<gymrpc::server::ListenAddress>()
+                           : *gymrpc::server::ParseListenAddresses(FLAGS_listen);
   // gRPC sets each selected port at BuildAndStart: 0 for an address it could not listen on.
   std::vector<int> more_ports(more_addresses.size(), 0);
   for (size_t i = 0; i < more_addresses.size(); ++i) {
-    builder.AddListeningPort(more_addresses[i], credentials, &more_ports[i]);
+    builder.AddListeningPort(more_addresses[i].uri, credentials, &more_ports[i]);
   }
   builder.SetMaxReceiveMessageSize(gymrpc::server::TransportMessageLimit(FLAGS_max_message_bytes));
   env_server.AddTo(builder);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  if (server == nullptr || port == 0) {
+  if (server == nullptr || port == 0 || absl::c_linear_search(more_ports, 0)) {
     LOG(ERROR) << "cannot listen on " << HostPort(FLAGS_host, FLAGS_port)
-               << " and --listen=" << FLAGS_listen
+               << (FLAGS_listen.empty() ? "" : absl::StrCat(" and ", FLAGS_listen))
                << " (is a port in use, an address not on this machine, or a socket's directory "
                   "missing or not writable?)";
     return EXIT_FAILURE;
   }
   env_server.Start(server.get());
   std::cout << "gymrpc-server listening on " << HostPort(FLAGS_host, port) << std::endl;
-  for (const std::string& address : more_addresses) {
-    std::cout << "gymrpc-server listening on " << address << std::endl;
-  }
   if (metrics->endpoint != nullptr) {
     std::cout << "gymrpc-server metrics on " << metrics->endpoint->address() << std::endl;
+  }
+  for (size_t i = 0; i < more_addresses.size(); ++i) {
+    std::cout << "gymrpc-server listening on "
+              << gymrpc::server::ListeningName(more_addresses[i], more_ports[i]) << std::endl;
   }
   LOG(INFO) << registry.List().size() << " environments registered; --max_envs=" << FLAGS_max_envs
             << " --idle_timeout_seconds=" << FLAGS_idle_timeout_seconds

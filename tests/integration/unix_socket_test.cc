@@ -9,6 +9,7 @@
 #include <iterator>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "client_cpp/remote_env.h"
 #include "gymrpc/v1/env_service.grpc.pb.h"
@@ -105,6 +106,31 @@ TEST_F(UnixSocketTest, ASocketInAMissingDirectoryStopsTheServerWithAMessage) {
   const std::string printed = ReadAll(err);
   EXPECT_THAT(printed, HasSubstr("cannot listen on"));
   EXPECT_THAT(printed, HasSubstr(missing));
+}
+
+TEST_F(UnixSocketTest, ABadListenFlagStopsTheServerNamingTheEntry) {
+  for (const auto& [flag, why] : std::vector<std::pair<std::string, std::string>>{
+           {"--listen=unix:", "\"unix:\" has no socket path"},
+           {"--listen=localhost", "\"localhost\" has no port"},
+           {"--listen=127.0.0.1:70000", "has no port in [0, 65535]"},
+           {"--listen=::1:5000", "an IPv6 address without brackets"},
+           {"--listen=" + SocketTarget() + ",", "\"\" is empty"}}) {
+    const std::filesystem::path out = scratch_.dir() / "stdout";
+    const std::filesystem::path err = scratch_.dir() / "stderr";
+    EXPECT_EQ(testing::RunChild({GYMRPC_SERVER_PATH, "--port=0", flag}, out, err,
+                                std::chrono::seconds(30)),
+              1)
+        << flag;
+    EXPECT_THAT(ReadAll(err), HasSubstr(why)) << flag;
+  }
+}
+
+TEST_F(UnixSocketTest, SeveralListenersServeAtOnce) {
+  std::unique_ptr<testing::ServerProcess> server =
+      testing::StartServerOrFail({"--listen=127.0.0.1:0," + SocketTarget()});
+  ASSERT_NE(server, nullptr);
+  EXPECT_EQ(TaxiStartOn(SocketTarget(), /*streaming=*/true),
+            TaxiStartOn(server->target(), /*streaming=*/true));
 }
 
 }  // namespace

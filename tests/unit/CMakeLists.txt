@@ -17,6 +17,7 @@ gymrpc_add_test(NAME parse_message_test SOURCES parse_message_test.cc LIBS gymrp
 gymrpc_add_test(NAME session_store_test SOURCES session_store_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME lease_table_test SOURCES lease_table_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME authenticator_test SOURCES authenticator_test.cc LIBS gymrpc_server_lib)
+gymrpc_add_test(NAME listen_address_test SOURCES listen_address_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME metrics_test SOURCES metrics_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME metrics_export_test SOURCES metrics_export_test.cc LIBS gymrpc_server_lib)
 gymrpc_add_test(NAME canvas_test SOURCES canvas_test.cc LIBS gymrpc_envs)
