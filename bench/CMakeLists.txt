@@ -97,7 +97,7 @@ if(GYMRPC_SYSTEM_PYTHON)
            COMMAND ${smoke} --expect=unary_step/CartPole-v1 --expect=streaming_step/CartPole-v1
                    --expect=streaming_vs_unary_step/CartPole-v1
                    --expect=unix_streaming_step/CartPole-v1
-                   --expect=unix_streaming_vs_unix_round_trip_step/CartPole-v1
+                   --expect=unix_streaming_step_vs_unix_round_trip/CartPole-v1
                    --expect=unix_vs_tcp_streaming_step/CartPole-v1
                    --expect=grpc_echo_unary/CartPole-v1 --expect=grpc_echo_stream/CartPole-v1
                    --expect=streaming_step_vs_grpc_echo/CartPole-v1

@@ -30,11 +30,11 @@
 namespace gymrpc::bench {
 namespace {
 
-// `kind` Step (named "<kind>_step/<env_id>") through the server at `target` against a raw round
-// trip of its messages' sizes on `ping_pong`, `transport` naming that baseline.
+// Step (the figure "<name>/<env_id>") through the server at `target` against a raw round trip of
+// its messages' sizes on `ping_pong`, `transport` naming that baseline.
 absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::string& target,
                                             PingPongClient& ping_pong, const std::string& transport,
-                                            const std::string& env_id, const std::string& kind,
+                                            const std::string& env_id, const std::string& name,
                                             const client::MakeOptions& options,
                                             std::optional<double> target_ratio_p50) {
   ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> step,
@@ -80,24 +80,24 @@ v1::VectorStepResponse VectorStepResponseOf(const VectorStepResult& result) {
 }  // namespace
 
 absl::StatusOr<Figure> UnaryStepFigure(const WireBench& bench, const std::string& env_id) {
-  return StepAgainstRoundTrip(bench, bench.server_target, *bench.ping_pong, kTcp, env_id, "unary",
-                              {.streaming = false}, 2.0);
+  return StepAgainstRoundTrip(bench, bench.server_target, *bench.ping_pong, kTcp, env_id,
+                              "unary_step", {.streaming = false}, 2.0);
 }
 
 absl::StatusOr<Figure> StreamingStepFigure(const WireBench& bench, const std::string& env_id) {
   return StepAgainstRoundTrip(bench, bench.server_target, *bench.ping_pong, kTcp, env_id,
-                              "streaming", {.streaming = true}, 1.3);
+                              "streaming_step", {.streaming = true}, 1.3);
 }
 
 absl::StatusOr<Figure> UnixStreamingStepFigure(const WireBench& bench, const std::string& env_id) {
   return StepAgainstRoundTrip(bench, bench.unix_server_target, *bench.ping_pong, kTcp, env_id,
-                              "unix_streaming", {.streaming = true}, 1.3);
+                              "unix_streaming_step", {.streaming = true}, 1.3);
 }
 
 absl::StatusOr<Figure> UnixStreamingStepVsUnixRoundTripFigure(const WireBench& bench,
                                                               const std::string& env_id) {
   return StepAgainstRoundTrip(bench, bench.unix_server_target, *bench.unix_ping_pong, "Unix-socket",
-                              env_id, "unix_streaming_vs_unix_round_trip", {.streaming = true},
+                              env_id, "unix_streaming_step_vs_unix_round_trip", {.streaming = true},
                               std::nullopt);
 }
 
