@@ -3,9 +3,34 @@
 # common/, never on envs/ or server/.
 add_subdirectory(tensorboard)
 
+# The networks' matrix products, compiled once per instruction set and picked at run time
+# (nn/matrix_kernels.h): the portable set with the target's flags and, on x86-64, a set with AVX2
+# and FMA against Eigen renamed (-DEigen=...), so that its instantiations stay its own.
+set(gymrpc_nn_kernels portable)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  list(APPEND gymrpc_nn_kernels avx2_fma)
+endif()
+set(gymrpc_nn_kernel_objects)
+foreach(kernel IN LISTS gymrpc_nn_kernels)
+  add_library(gymrpc_nn_kernel_${kernel} OBJECT nn/matrix_product_kernel.cc)
+  target_compile_definitions(gymrpc_nn_kernel_${kernel} PRIVATE GYMRPC_NN_KERNEL_NAMESPACE=${kernel})
+  target_include_directories(gymrpc_nn_kernel_${kernel} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(gymrpc_nn_kernel_${kernel} PRIVATE Eigen3::Eigen)
+  gymrpc_set_warnings(gymrpc_nn_kernel_${kernel})
+  list(APPEND gymrpc_nn_kernel_objects $<TARGET_OBJECTS:gymrpc_nn_kernel_${kernel}>)
+endforeach()
+if(TARGET gymrpc_nn_kernel_avx2_fma)
+  target_compile_definitions(gymrpc_nn_kernel_avx2_fma PRIVATE Eigen=gymrpc_eigen_avx2_fma)
+  target_compile_options(gymrpc_nn_kernel_avx2_fma PRIVATE -mavx2 -mfma)
+endif()
+
 # Neural networks on Eigen: MLP, losses, Adam.
-add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/mlp.cc nn/mlp_file.cc)
+add_library(gymrpc_nn nn/activation.cc nn/adam.cc nn/loss.cc nn/matrix_kernels.cc nn/mlp.cc
+                      nn/mlp_file.cc ${gymrpc_nn_kernel_objects})
 target_link_libraries(gymrpc_nn PUBLIC gymrpc_common Eigen3::Eigen)
+if(TARGET gymrpc_nn_kernel_avx2_fma)
+  target_compile_definitions(gymrpc_nn PRIVATE GYMRPC_NN_HAVE_AVX2_FMA_KERNELS)
+endif()
 gymrpc_set_warnings(gymrpc_nn)
 add_library(gymrpc::nn ALIAS gymrpc_nn)
 

@@ -1,6 +1,5 @@
 #include "rl/nn/mlp.h"
 
-#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -8,6 +7,7 @@
 #include "absl/strings/str_join.h"
 #include "common/rng.h"
 #include "common/status_macros.h"
+#include "rl/nn/matrix_kernels.h"
 
 namespace gymrpc::nn {
 
@@ -49,47 +49,14 @@ absl::Status ValidateSizes(const std::vector<int>& sizes) {
   return absl::OkStatus();
 }
 
-// dst = lhs * rhs, or dst += lhs * rhs if accumulate, as Eigen products over tiles small enough
-// that Eigen packs each tile's operands on the stack. Eigen packs a product's operands into
-// buffers it takes from the stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB) and from the heap
-// beyond, freeing them after the product: layers a few hundred wide would allocate (and, as
-// glibc hands the memory back to the kernel, page-fault) in every product of every step, which
-// made a 4-256-256-1 update at batch 256 twice as slow. Tiles are at most kBudget / 128 deep
-// (256 floats) and kBudget / depth wide and tall, so a packed tile operand never exceeds the
-// limit; that shape measured fastest of the few tried, and as fast as Eigen's own blocking for
-// 400-wide layers. Products that fit (every one of a 64-wide network) stay one product.
-template <typename T, typename Lhs, typename Rhs>
-void Multiply(const Lhs& lhs, const Rhs& rhs, Eigen::Map<MatrixX<T>> dst, bool accumulate) {
-  constexpr Eigen::Index kBudget = EIGEN_STACK_ALLOCATION_LIMIT / sizeof(T);
-  const Eigen::Index rows = lhs.rows();
-  const Eigen::Index depth = lhs.cols();
-  const Eigen::Index cols = rhs.cols();
-  if (depth * std::max(rows, cols) <= kBudget) {
-    if (accumulate) {
-      dst.noalias() += lhs * rhs;
-    } else {
-      dst.noalias() = lhs * rhs;
-    }
-    return;
-  }
-  const Eigen::Index tile_depth = std::min<Eigen::Index>(depth, kBudget / 128);
-  const Eigen::Index tile_side = kBudget / tile_depth;
-  for (Eigen::Index d = 0; d < depth; d += tile_depth) {
-    const Eigen::Index dk = std::min(tile_depth, depth - d);
-    const bool add = accumulate || d > 0;
-    for (Eigen::Index c = 0; c < cols; c += tile_side) {
-      const Eigen::Index nc = std::min(tile_side, cols - c);
-      for (Eigen::Index r = 0; r < rows; r += tile_side) {
-        const Eigen::Index nr = std::min(tile_side, rows - r);
-        auto tile = dst.block(r, c, nr, nc);
-        if (add) {
-          tile.noalias() += lhs.block(r, d, nr, dk) * rhs.block(d, c, dk, nc);
-        } else {
-          tile.noalias() = lhs.block(r, d, nr, dk) * rhs.block(d, c, dk, nc);
-        }
-      }
-    }
-  }
+// An operand or destination of a product on the kernels of matrix_kernels.h, from a Map.
+template <typename Map>
+StridedMatrix<const typename Map::Scalar> Operand(const Map& m) {
+  return {m.data(), m.rows(), m.cols(), m.outerStride()};
+}
+template <typename T>
+StridedMatrix<T> Destination(Eigen::Map<MatrixX<T>> m) {
+  return {m.data(), m.rows(), m.cols(), m.outerStride()};
 }
 
 }  // namespace
@@ -190,7 +157,9 @@ absl::StatusOr<typename BasicMlp<T>::ConstMatrixMap> BasicMlp<T>::Forward(
   Columns(activations_, 0, batch) = input;
   for (int layer = 0; layer < num_layers(); ++layer) {
     MatrixMap z = Columns(activations_, layer + 1, batch);
-    Multiply<T>(Weights(layer), Columns(activations_, layer, batch), z, /*accumulate=*/false);
+    Multiply(Product<T>{.lhs = Operand(Weights(layer)),
+                        .rhs = Operand(Columns(activations_, layer, batch)),
+                        .dst = Destination<T>(z)});
     z.colwise() += Biases(layer);
     ActivateInPlace(LayerActivation(layer), z);
   }
@@ -231,12 +200,18 @@ absl::StatusOr<typename BasicMlp<T>::ConstMatrixMap> BasicMlp<T>::BackwardImpl(
     const MatrixMap layer_delta = Columns(deltas_, layer + 1, batch);
     const MatrixMap layer_input = Columns(activations_, layer, batch);
     if (accumulate_parameter_gradients) {
-      Multiply<T>(layer_delta, layer_input.transpose(), WeightGradients(layer),
-                  /*accumulate=*/true);
+      Multiply(Product<T>{.lhs = Operand(layer_delta),
+                          .rhs = Operand(layer_input),
+                          .transpose_rhs = true,
+                          .dst = Destination<T>(WeightGradients(layer)),
+                          .accumulate = true});
       BiasGradients(layer) += layer_delta.rowwise().sum();
     }
     MatrixMap input_delta = Columns(deltas_, layer, batch);
-    Multiply<T>(Weights(layer).transpose(), layer_delta, input_delta, /*accumulate=*/false);
+    Multiply(Product<T>{.lhs = Operand(Weights(layer)),
+                        .transpose_lhs = true,
+                        .rhs = Operand(layer_delta),
+                        .dst = Destination<T>(input_delta)});
     if (layer > 0) MultiplyByDerivative(hidden_activation_, layer_input, input_delta);
   }
   return ConstMatrixMap(deltas_.front().data(), input_size(), batch);

@@ -29,9 +29,10 @@
 // into buffers the network owns, sized for the largest batch seen so far (or Reserve'd), and
 // reused for any smaller batch: after the first step at the largest batch, Forward, Backward
 // and the target updates allocate nothing, for any layer width (large products are tiled so
-// that Eigen packs them on the stack; see Multiply in mlp.cc). Views returned by Forward /
+// that Eigen packs them on the stack; see matrix_product_kernel.cc). Views returned by Forward /
 // Backward point into those buffers: they are valid until the next non-const call. The products
-// run on the calling thread (Eigen without OpenMP).
+// run on the calling thread (Eigen without OpenMP), on the kernels matrix_kernels.h picks for
+// the CPU at run time (AVX2 and FMA where it has them).
 //
 // Saving and loading: mlp_file.h, the network file format.
 //

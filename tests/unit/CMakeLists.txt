@@ -28,6 +28,16 @@ gymrpc_add_test(NAME pendulum_cart_test SOURCES pendulum_cart_test.cc LIBS gymrp
 gymrpc_add_test(NAME elevator_test SOURCES elevator_test.cc LIBS gymrpc_physics)
 gymrpc_add_test(NAME nn_test SOURCES nn_test.cc LIBS gymrpc_nn)
 gymrpc_add_test(NAME mlp_test SOURCES mlp_test.cc LIBS gymrpc_nn)
+gymrpc_add_test(NAME matrix_kernels_test SOURCES matrix_kernels_test.cc LIBS gymrpc_nn)
+# The AVX2 kernels' object defines nothing another object could also define (and the linker
+# could keep in its place): every external symbol names its own kernel namespace or its renamed
+# Eigen.
+if(TARGET gymrpc_nn_kernel_avx2_fma)
+  add_test(NAME nn.avx2_fma_kernel_symbols
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                   "-DOBJECTS=$<TARGET_OBJECTS:gymrpc_nn_kernel_avx2_fma>"
+                   -DMARKERS=avx2_fma -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelSymbols.cmake)
+endif()
 gymrpc_add_test(NAME loss_test SOURCES loss_test.cc LIBS gymrpc_nn)
 gymrpc_add_test(NAME adam_test SOURCES adam_test.cc LIBS gymrpc_nn)
 gymrpc_add_test(NAME train_loop_test SOURCES train_loop_test.cc LIBS gymrpc_train gymrpc_tensorboard)

@@ -1,0 +1,41 @@
+# cmake -DNM=nm -DOBJECTS=a.o[;b.o] -DMARKERS=avx2_fma -P CheckKernelSymbols.cmake
+# Fails when an object compiled for another instruction set defines an external symbol whose
+# (mangled) name contains none of MARKERS: such a symbol (an inline function or a template of the
+# standard library, say) may also be defined by the portable objects, and the linker keeps one of
+# the two for the whole program, so AVX2 code could run on a CPU without AVX2. The one exception
+# is the exception-handling personality's data reference, which holds no code.
+cmake_policy(SET CMP0057 NEW)
+set(harmless "DW.ref.__gxx_personality_v0")
+foreach(object IN LISTS OBJECTS)
+  execute_process(COMMAND ${NM} --defined-only --extern-only ${object}
+                  OUTPUT_VARIABLE symbols RESULT_VARIABLE status)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "${NM} ${object} failed (${status})")
+  endif()
+  string(REPLACE "\n" ";" lines "${symbols}")
+  set(foreign)
+  foreach(line IN LISTS lines)
+    if(line STREQUAL "")
+      continue()
+    endif()
+    set(own FALSE)
+    string(REGEX REPLACE "^.* " "" name "${line}")
+    if(name IN_LIST harmless)
+      set(own TRUE)
+    endif()
+    foreach(marker IN LISTS MARKERS)
+      string(FIND "${line}" "${marker}" at)
+      if(at GREATER_EQUAL 0)
+        set(own TRUE)
+      endif()
+    endforeach()
+    if(NOT own)
+      list(APPEND foreign "${line}")
+    endif()
+  endforeach()
+  if(foreign)
+    list(JOIN foreign "\n  " listed)
+    message(FATAL_ERROR "${object} defines symbols outside its kernel set:\n  ${listed}")
+  endif()
+  message(STATUS "${object}: every external symbol is its kernel set's own")
+endforeach()
