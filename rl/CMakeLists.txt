@@ -4,7 +4,7 @@
 add_subdirectory(tensorboard)
 
 # The networks' matrix products, compiled once per instruction set and picked at run time
-# (nn/matrix_kernels.h): the portable set with the target's flags and, on x86-64, a set with AVX2
+# (nn/matrix_kernels.h), with Adam's update: the portable set with the target's flags and, on x86-64, a set with AVX2
 # and FMA against Eigen renamed (-DEigen=...), so that its instantiations stay its own.
 set(gymrpc_nn_kernels portable)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
@@ -12,7 +12,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
 endif()
 set(gymrpc_nn_kernel_objects)
 foreach(kernel IN LISTS gymrpc_nn_kernels)
-  add_library(gymrpc_nn_kernel_${kernel} OBJECT nn/matrix_product_kernel.cc)
+  add_library(gymrpc_nn_kernel_${kernel} OBJECT nn/adam_kernel.cc nn/matrix_product_kernel.cc)
   target_compile_definitions(gymrpc_nn_kernel_${kernel} PRIVATE GYMRPC_NN_KERNEL_NAMESPACE=${kernel})
   target_include_directories(gymrpc_nn_kernel_${kernel} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(gymrpc_nn_kernel_${kernel} PRIVATE Eigen3::Eigen)

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
+#include "rl/nn/matrix_kernels.h"
 
 namespace gymrpc::nn {
 namespace {
@@ -95,14 +96,16 @@ absl::Status BasicAdam<T>::Step(std::span<T> parameters, std::span<const T> grad
       static_cast<T>(1.0 / std::sqrt(1.0 - std::pow(options_.beta2, t)));
   const T epsilon = static_cast<T>(options_.epsilon);
 
-  using ArrayMap = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
-  using ConstArrayMap = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
-  ArrayMap params(parameters.data(), num_parameters());
-  const ConstArrayMap grads(gradients.data(), num_parameters());
-  first_moment_ = beta1 * first_moment_ + (T{1} - beta1) * grads;
-  second_moment_ = beta2 * second_moment_ + (T{1} - beta2) * grads.square();
-  params -=
-      step_size * first_moment_ / (second_moment_.sqrt() * inverse_bias_correction2_sqrt + epsilon);
+  ApplyAdam(AdamUpdate<T>{.parameters = parameters.data(),
+                          .gradients = gradients.data(),
+                          .first_moment = first_moment_.data(),
+                          .second_moment = second_moment_.data(),
+                          .size = num_parameters(),
+                          .beta1 = beta1,
+                          .beta2 = beta2,
+                          .step_size = step_size,
+                          .inverse_bias_correction2_sqrt = inverse_bias_correction2_sqrt,
+                          .epsilon = epsilon});
   return absl::OkStatus();
 }
 

@@ -5,25 +5,32 @@
 
 namespace gymrpc::nn {
 
-// The entry points of matrix_product_kernel.cc, one pair per set it is compiled as.
+// The entry points of matrix_product_kernel.cc and adam_kernel.cc, one pair per set it is compiled
+// as.
 namespace portable {
 void MultiplyFloat(const Product<float>& product);
 void MultiplyDouble(const Product<double>& product);
+void AdamFloat(const AdamUpdate<float>& update);
+void AdamDouble(const AdamUpdate<double>& update);
 }  // namespace portable
 #ifdef GYMRPC_NN_HAVE_AVX2_FMA_KERNELS
 namespace avx2_fma {
 void MultiplyFloat(const Product<float>& product);
 void MultiplyDouble(const Product<double>& product);
+void AdamFloat(const AdamUpdate<float>& update);
+void AdamDouble(const AdamUpdate<double>& update);
 }  // namespace avx2_fma
 #endif
 
 namespace {
 
 constexpr KernelSet kPortable = {KernelIsa::kPortable, portable::MultiplyFloat,
-                                 portable::MultiplyDouble};
+                                 portable::MultiplyDouble, portable::AdamFloat,
+                                 portable::AdamDouble};
 #ifdef GYMRPC_NN_HAVE_AVX2_FMA_KERNELS
 constexpr KernelSet kAvx2Fma = {KernelIsa::kAvx2Fma, avx2_fma::MultiplyFloat,
-                                avx2_fma::MultiplyDouble};
+                                avx2_fma::MultiplyDouble, avx2_fma::AdamFloat,
+                                avx2_fma::AdamDouble};
 #endif
 
 }  // namespace

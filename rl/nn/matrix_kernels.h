@@ -1,4 +1,5 @@
-// The nn module's matrix products, compiled once per instruction set and picked at run time.
+// The nn module's hot loops (the matrix products and Adam's update), compiled once per
+// instruction set and picked at run time.
 //
 // Eigen chooses its vector kernels when it is compiled (SSE2 for the default x86-64 target,
 // AVX2 and FMA with -mavx2 -mfma), so a portable binary would multiply with SSE2 on every CPU.
@@ -47,6 +48,28 @@ struct Product {
   bool accumulate = false;
 };
 
+// One Adam step over `size` parameters (adam.h): with g the gradient,
+//   m <- beta1 m + (1 - beta1) g,   v <- beta2 v + (1 - beta2) g^2,
+//   parameters <- parameters - step_size m / (sqrt(v) inverse_bias_correction2_sqrt + epsilon).
+// Subnormal numbers are flushed to zero inside it (the SSE control word's FTZ and DAZ, restored
+// after): the moments of a parameter whose gradient stays 0 (a dead ReLU's) decay geometrically
+// into the subnormal range within a few hundred steps, where every multiplication takes a
+// microcode assist of ~100 cycles (a fifth of a DDPG training's time). A subnormal moment moves
+// its parameter by less than an ulp, so flushing it changes no parameter.
+template <typename T>
+struct AdamUpdate {
+  T* parameters;
+  const T* gradients;
+  T* first_moment;
+  T* second_moment;
+  std::ptrdiff_t size;
+  T beta1;
+  T beta2;
+  T step_size;
+  T inverse_bias_correction2_sqrt;
+  T epsilon;
+};
+
 enum class KernelIsa {
   kPortable,  // what the compiler's target gives (SSE2 on the default x86-64 target)
   kAvx2Fma,   // AVX2 and FMA (x86-64-v3's vector extensions)
@@ -57,6 +80,8 @@ struct KernelSet {
   KernelIsa isa;
   void (*multiply_float)(const Product<float>& product);
   void (*multiply_double)(const Product<double>& product);
+  void (*adam_float)(const AdamUpdate<float>& update);
+  void (*adam_double)(const AdamUpdate<double>& update);
 };
 
 // "portable" or "avx2_fma".
@@ -80,6 +105,10 @@ const KernelSet& Kernels();
 // dst (+)= op(lhs) * op(rhs) on Kernels().
 inline void Multiply(const Product<float>& product) { Kernels().multiply_float(product); }
 inline void Multiply(const Product<double>& product) { Kernels().multiply_double(product); }
+
+// One Adam step on Kernels().
+inline void ApplyAdam(const AdamUpdate<float>& update) { Kernels().adam_float(update); }
+inline void ApplyAdam(const AdamUpdate<double>& update) { Kernels().adam_double(update); }
 
 }  // namespace gymrpc::nn
 
