@@ -1,6 +1,7 @@
-// The matrix kernels of matrix_kernels.h: every kernel set this CPU runs gives the product of
-// plain loops (in double) for every transpose, with accumulation, on strided blocks, and past
-// the size at which products are tiled; the run-time choice follows GYMRPC_NN_KERNELS.
+// The kernels of matrix_kernels.h: every kernel set this CPU runs gives the product of plain
+// loops (in double) for every transpose, with accumulation, on strided blocks, and past the size
+// at which products are tiled, and Adam's update of plain loops, subnormal moments flushed; the
+// run-time choice follows GYMRPC_NN_KERNELS.
 #include "rl/nn/matrix_kernels.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -116,6 +118,79 @@ TEST(MatrixKernelsTest, EverySupportedSetMultipliesFloats) {
 
 TEST(MatrixKernelsTest, EverySupportedSetMultipliesDoubles) {
   for (const KernelIsa isa : SupportedIsas()) CheckProducts<double>(KernelSetFor(isa), 1e-14);
+}
+
+template <typename T>
+void CheckAdam(const KernelSet& kernels) {
+  SCOPED_TRACE(KernelIsaName(kernels.isa));
+  Rng rng(3);
+  const std::ptrdiff_t size = 37;
+  std::vector<T> parameters(size), gradients(size), first(size), second(size);
+  for (std::ptrdiff_t i = 0; i < size; ++i) {
+    parameters[i] = static_cast<T>(rng.Uniform(-1.0, 1.0));
+    gradients[i] = static_cast<T>(rng.Uniform(-1.0, 1.0));
+    first[i] = static_cast<T>(rng.Uniform(-0.1, 0.1));
+    second[i] = static_cast<T>(rng.Uniform(0.0, 0.1));
+  }
+  // A dead unit's moments, decayed into the subnormal range, with a zero gradient.
+  gradients[0] = 0;
+  first[0] = std::numeric_limits<T>::denorm_min() * 8;
+  second[0] = std::numeric_limits<T>::denorm_min() * 8;
+  const std::vector<T> parameters_before = parameters, first_before = first, second_before = second;
+  const AdamUpdate<T> update{.parameters = parameters.data(),
+                             .gradients = gradients.data(),
+                             .first_moment = first.data(),
+                             .second_moment = second.data(),
+                             .size = size,
+                             .beta1 = T(0.9),
+                             .beta2 = T(0.999),
+                             .step_size = T(1e-3),
+                             .inverse_bias_correction2_sqrt = T(1.5),
+                             .epsilon = T(1e-8)};
+  if constexpr (std::is_same_v<T, float>) {
+    kernels.adam_float(update);
+  } else {
+    kernels.adam_double(update);
+  }
+  for (std::ptrdiff_t i = 1; i < size; ++i) {
+    const double m = 0.9 * first_before[i] + 0.1 * gradients[i];
+    const double v = 0.999 * second_before[i] + 0.001 * gradients[i] * gradients[i];
+    const double expected = parameters_before[i] - 1e-3 * m / (std::sqrt(v) * 1.5 + 1e-8);
+    EXPECT_NEAR(first[i], m, 1e-6);
+    EXPECT_NEAR(second[i], v, 1e-6);
+    EXPECT_NEAR(parameters[i], expected, 1e-5);
+  }
+  // The subnormal moments flush to zero and leave their parameter as it was.
+  EXPECT_EQ(first[0], T{0});
+  EXPECT_EQ(second[0], T{0});
+  EXPECT_EQ(parameters[0], parameters_before[0]);
+}
+
+TEST(MatrixKernelsTest, EverySupportedSetStepsAdamAndFlushesSubnormals) {
+  for (const KernelIsa isa : SupportedIsas()) {
+    CheckAdam<float>(KernelSetFor(isa));
+    CheckAdam<double>(KernelSetFor(isa));
+  }
+}
+
+TEST(MatrixKernelsTest, AdamLeavesTheThreadsFloatingPointModeAsItWas) {
+  // A subnormal product made after the update is still subnormal: the flush was the update's.
+  volatile float tiny = std::numeric_limits<float>::min();
+  std::vector<float> values(4, 1.0f);
+  for (const KernelIsa isa : SupportedIsas()) {
+    KernelSetFor(isa).adam_float({.parameters = values.data(),
+                                  .gradients = values.data(),
+                                  .first_moment = values.data(),
+                                  .second_moment = values.data(),
+                                  .size = 0,
+                                  .beta1 = 0.9f,
+                                  .beta2 = 0.999f,
+                                  .step_size = 1e-3f,
+                                  .inverse_bias_correction2_sqrt = 1.0f,
+                                  .epsilon = 1e-8f});
+    const float product = tiny * 0.5f;
+    EXPECT_GT(product, 0.0f) << KernelIsaName(isa);
+  }
 }
 
 TEST(MatrixKernelsTest, TheSetsAreWhatTheirNamesSay) {
