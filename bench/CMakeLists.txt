@@ -80,10 +80,17 @@ target_link_libraries(training_throughput_bench PRIVATE gymrpc_bench_support
                                                         gymrpc_physics gflags)
 gymrpc_set_warnings(training_throughput_bench)
 
-add_executable(training_speed_bench training_speed_bench.cc)
+add_executable(training_speed_bench training_speed_bench.cc anchor_runs.cc)
 target_link_libraries(training_speed_bench PRIVATE gymrpc_bench_server gymrpc_train gflags)
-# Its figures name the instruction set they were built for.
-target_compile_definitions(training_speed_bench PRIVATE GYMRPC_MARCH="${GYMRPC_MARCH}")
+# Its figures name the instruction set they were built for; SB3's anchor runs on Debian's Python
+# (Torch and pandas are Debian packages).
+if(GYMRPC_SYSTEM_PYTHON)
+  set(gymrpc_anchor_python ${GYMRPC_SYSTEM_PYTHON})
+else()
+  set(gymrpc_anchor_python python3)
+endif()
+target_compile_definitions(training_speed_bench PRIVATE GYMRPC_MARCH="${GYMRPC_MARCH}"
+                                                        GYMRPC_PYTHON="${gymrpc_anchor_python}")
 gymrpc_set_warnings(training_speed_bench)
 
 # Smoke tests, in the normal suite (label `bench`; `ctest -LE bench` leaves them out): a tiny
@@ -125,8 +132,18 @@ if(GYMRPC_SYSTEM_PYTHON)
                    $<TARGET_FILE:training_speed_bench> --seeds=1 --dqn_num_envs=2
                    --dqn_max_steps=1500 --dqn_eval_every=500 --dqn_eval_episodes=1
                    --ddpg_steps=300)
+  # The same with a stand-in anchors folder (testdata/fake_anchors: instant runs, made-up
+  # figures, one SB3 seed that does not reach 475): the anchors' runs are read and ratioed.
+  add_test(NAME bench.training_speed_anchors_smoke
+           COMMAND ${smoke} --comparisons --measured --expect=training_speed/dqn_CartPole-v1
+                   --expect=training_speed/ddpg_Pendulum-v1
+                   $<TARGET_FILE:training_speed_bench> --seeds=1 --dqn_num_envs=2
+                   --dqn_max_steps=1500 --dqn_eval_every=500 --dqn_eval_episodes=1
+                   --ddpg_steps=300 --anchors=${CMAKE_CURRENT_SOURCE_DIR}/testdata/fake_anchors
+                   --rltools_seeds=2 --sb3_seeds=2)
   set_tests_properties(bench.wire_latency_smoke bench.server_memory_smoke bench.fairness_smoke
                        bench.training_throughput_smoke bench.training_speed_smoke
+                       bench.training_speed_anchors_smoke
                        PROPERTIES LABELS bench TIMEOUT 60)
   # The Python client's figures (python_step_bench.py), without SB3's long comparison.
   if(TARGET gymrpc_python_stubs)

@@ -24,13 +24,23 @@ FIGURE_KEYS = ("name", "unit") + NUMBER_KEYS + BOOL_KEYS
 # Every comparison line of training_speed_bench has these (bench/README.md).
 COMPARISON_NUMBER_KEYS = ("runs", "reached", "training_seconds_p50", "training_seconds_max",
                           "wall_seconds_p50", "steps_p50", "steps_per_second_p50", "result_p50",
-                          "reference_seconds", "ratio", "target_ratio")
-COMPARISON_KEYS = ("name", "task", "result_unit", "reference") + COMPARISON_NUMBER_KEYS
+                          "anchor_runs", "anchor_reached", "target_ratio")
+# A number, or null when the anchor was not measured (or none of its runs reached the result).
+COMPARISON_OPTIONAL_NUMBER_KEYS = ("anchor_seconds_p50", "anchor_result_p50", "ratio")
+COMPARISON_KEYS = (("name", "task", "result_unit", "kernels", "anchor") + COMPARISON_NUMBER_KEYS
+                   + COMPARISON_OPTIONAL_NUMBER_KEYS)
 
 
 def parse_comparisons(text):
     """The comparisons of training_speed_bench's stdout; ValueError on a bad line."""
-    return parse_lines(text, COMPARISON_KEYS, COMPARISON_NUMBER_KEYS, ())
+    comparisons = parse_lines(text, COMPARISON_KEYS, COMPARISON_NUMBER_KEYS, ())
+    for comparison in comparisons:
+        for key in COMPARISON_OPTIONAL_NUMBER_KEYS:
+            value = comparison[key]
+            if value is not None and (not isinstance(value, (int, float))
+                                      or isinstance(value, bool)):
+                raise ValueError(f"{comparison['name']}: {key} is not a number or null")
+    return comparisons
 
 
 def parse_figures(text):
@@ -83,17 +93,23 @@ def parse_env_step(text):
     return steps
 
 
-def machine():
-    cores = os.cpu_count()
-    name = "unknown OS"
+def first_value(path, key, separator):
+    """The value of the first line of `path` that starts with `key`, or None."""
     try:
-        with open("/etc/os-release") as release:
-            for line in release:
-                if line.startswith("PRETTY_NAME="):
-                    name = line.split("=", 1)[1].strip().strip('"')
+        with open(path) as lines:
+            for line in lines:
+                if line.startswith(key):
+                    return line.split(separator, 1)[1].strip().strip('"')
     except OSError:
         pass
-    return f"{cores} cores, {name}"
+    return None
+
+
+def machine():
+    cores = os.cpu_count()
+    cpu = first_value("/proc/cpuinfo", "model name", ":") or "unknown CPU"
+    name = first_value("/etc/os-release", "PRETTY_NAME=", "=") or "unknown OS"
+    return f"{cpu}, {cores} cores, {name}"
 
 
 def show(value, unit):
@@ -150,26 +166,36 @@ def markdown(report):
 
 
 def comparison_markdown(comparisons):
-    """The training-speed table: gymrpc's medians beside the quoted reference."""
+    """The training-speed table: gymrpc's medians beside the anchor's, measured in the same run."""
     if not comparisons:
         return []
     lines = [
         "",
         "| training | gymrpc: training time p50 (max) | steps/s p50 | result p50 (reached) "
-        "| reference | ratio | target |",
+        "| anchor: time p50 (reached) | ratio | target |",
         "|---|---|---|---|---|---|---|",
     ]
     notes = []
     for c in comparisons:
-        met = "met" if c["ratio"] <= c["target_ratio"] else "missed"
+        if c["ratio"] is None:
+            anchor, ratio, target = "not measured", "—", f"≤ {c['target_ratio']:g}x: —"
+            if c["anchor_runs"]:
+                anchor = f"none reached ({c['anchor_reached']}/{c['anchor_runs']})"
+        else:
+            met = "met" if c["ratio"] <= c["target_ratio"] else "missed"
+            anchor = (f"{c['anchor_seconds_p50']:.3g} s "
+                      f"({c['anchor_reached']}/{c['anchor_runs']})")
+            ratio, target = show_ratio(c["ratio"]), f"≤ {c['target_ratio']:g}x: {met}"
         lines.append(
             f"| {c['name']} | {c['training_seconds_p50']:.2f} s ({c['training_seconds_max']:.2f}"
             f" s) | {c['steps_per_second_p50']:.0f} | {c['result_p50']:.6g} "
-            f"({c['reached']}/{c['runs']}) | {c['reference_seconds']:.3g} s | "
-            f"{c['ratio']:.2f}x | ≤ {c['target_ratio']:g}x: {met} |")
+            f"({c['reached']}/{c['runs']}) | {anchor} | {ratio} | {target} |")
+        anchor_result = ("" if c["anchor_result_p50"] is None
+                         else f", its result p50: {c['anchor_result_p50']:.6g}")
         notes.append(f"- {c['name']}: {c['task']}; result: {c['result_unit']}; training time "
                      f"without the evaluations (wall time with them, p50: "
-                     f"{c['wall_seconds_p50']:.2f} s); reference: {c['reference']}")
+                     f"{c['wall_seconds_p50']:.2f} s); kernels: {c['kernels']}; anchor: "
+                     f"{c['anchor']}{anchor_result}")
     return lines + [""] + notes
 
 

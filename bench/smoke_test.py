@@ -3,9 +3,9 @@
 checks that it exits 0 and prints at least one figure, each a valid JSON object with every key
 of bench/figure.h's schema and sane values, and every figure named with --expect. Asserts
 nothing about time or memory. With --comparisons, the lines are training_speed_bench's
-comparisons instead.
+comparisons instead, and with --measured each must have its anchor measured (a ratio).
 
-    smoke_test.py [--comparisons] [--expect=NAME ...] build/bench/wire_latency_bench --samples=200
+    smoke_test.py [--comparisons [--measured]] [--expect=NAME ...] build/bench/wire_latency_bench
 """
 
 import os
@@ -43,22 +43,34 @@ def check(figure):
 def check_comparison(comparison):
     """None, or what is wrong with a comparison's values."""
     for key in ("runs", "training_seconds_p50", "wall_seconds_p50", "steps_p50",
-                "steps_per_second_p50", "reference_seconds", "ratio", "target_ratio"):
+                "steps_per_second_p50", "target_ratio"):
         if comparison[key] <= 0:
             return f"expected {key} > 0"
     if not comparison["training_seconds_p50"] <= comparison["training_seconds_max"]:
         return "expected training_seconds_p50 <= training_seconds_max"
     if not 0 <= comparison["reached"] <= comparison["runs"]:
         return "expected 0 <= reached <= runs"
+    if not 0 <= comparison["anchor_reached"] <= comparison["anchor_runs"]:
+        return "expected 0 <= anchor_reached <= anchor_runs"
+    # A ratio exactly when the anchor has a time: measured, with a run that reached the result.
+    if (comparison["ratio"] is None) != (comparison["anchor_seconds_p50"] is None):
+        return "expected a ratio exactly when anchor_seconds_p50 is a number"
+    for key in ("anchor_seconds_p50", "ratio"):
+        if comparison[key] is not None and comparison[key] <= 0:
+            return f"expected {key} > 0 or null"
+    if comparison["anchor_runs"] == 0 and not comparison["anchor"].startswith(
+            "anchor not measured"):
+        return "expected an anchor without runs to say \"anchor not measured\""
     return None
 
 
 def main():
     args = sys.argv[1:]
     comparisons = "--comparisons" in args
+    measured = "--measured" in args
     expected = [arg[len("--expect="):] for arg in args if arg.startswith("--expect=")]
     command = [arg for arg in args
-               if not arg.startswith("--expect=") and arg != "--comparisons"]
+               if not arg.startswith("--expect=") and arg not in ("--comparisons", "--measured")]
     run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          timeout=50, check=False)
     if run.returncode != 0:
@@ -78,6 +90,8 @@ def main():
         sys.exit(f"figures missing: {missing}; printed: {names}")
     for figure in figures:
         problem = check_comparison(figure) if comparisons else check(figure)
+        if not problem and measured and (figure["ratio"] is None or figure["anchor_runs"] == 0):
+            problem = "expected the anchor measured, with a ratio"
         if problem:
             sys.exit(f"{figure['name']}: {problem}: {figure}")
     sys.stdout.write(run.stdout)
