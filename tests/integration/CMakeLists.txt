@@ -93,10 +93,13 @@ add_executable(learning_test learning_test.cc)
 target_link_libraries(learning_test PRIVATE gymrpc_train gymrpc_server_process GTest::gmock
                                             GTest::gtest GTest::gtest_main)
 gymrpc_set_warnings(learning_test)
+# On the portable kernels (rl/nn/matrix_kernels.h), whatever the CPU, so that the fixed-seed
+# figures are the same on every x86-64 machine.
 gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-*FiveSeeds"
-                     PROPERTIES LABELS learning TIMEOUT 600)
+                     PROPERTIES LABELS learning TIMEOUT 600 ENVIRONMENT GYMRPC_NN_KERNELS=portable)
 gtest_discover_tests(learning_test DISCOVERY_TIMEOUT 60 TEST_FILTER "*FiveSeeds"
-                     PROPERTIES LABELS learning_five_seeds TIMEOUT 1200)
+                     PROPERTIES LABELS learning_five_seeds TIMEOUT 1200
+                                ENVIRONMENT GYMRPC_NN_KERNELS=portable)
 
 # The short commands of docs/agents.md and their figures (about a minute in all).
 add_executable(documented_commands_test documented_commands_test.cc)
@@ -107,4 +110,4 @@ target_compile_definitions(documented_commands_test
 add_dependencies(documented_commands_test gymrpc-train)
 gymrpc_set_warnings(documented_commands_test)
 gtest_discover_tests(documented_commands_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS learning TIMEOUT 600)
+                     PROPERTIES LABELS learning TIMEOUT 600 ENVIRONMENT GYMRPC_NN_KERNELS=portable)
