@@ -46,7 +46,7 @@ absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::s
                    MeasureInterleaved(step->probe(), round_trip, bench.options));
   RETURN_IF_ERROR(step->Close());
   return LatencyFigure(
-      absl::StrCat(kind, "_step/", env_id), std::move(samples),
+      absl::StrCat(name, "/", env_id), std::move(samples),
       absl::StrCat("raw ", transport, " round trip, ", out, " B out, ", back, " B back"),
       target_ratio_p50);
 }
