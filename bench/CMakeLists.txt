@@ -52,7 +52,8 @@ gymrpc_set_warnings(grpc_echo_server)
 
 add_executable(wire_latency_bench wire_latency_bench.cc remote_step_probe.cc wire_figures.cc
                                   echo_figures.cc echo_message.cc echo_server_process.cc
-                                  grpc_echo_client.cc grpc_echo_probe.cc metrics_figures.cc)
+                                  grpc_echo_client.cc grpc_echo_probe.cc metrics_figures.cc
+                                  vector_step_account.cc)
 target_link_libraries(wire_latency_bench PRIVATE gymrpc_bench_support gymrpc_bench_server
                                                  gymrpc_bench_echo_proto gymrpc_client
                                                  gymrpc_physics gflags)
@@ -109,11 +110,14 @@ if(GYMRPC_SYSTEM_PYTHON)
                    --expect=grpc_echo_unary/CartPole-v1 --expect=grpc_echo_stream/CartPole-v1
                    --expect=streaming_step_vs_grpc_echo/CartPole-v1
                    --expect=vector_step/CartPole-v1_x1 --expect=vector_step/CartPole-v1_x4
+                   --expect=vector_step_part/CartPole-v1_x4/server_steps
+                   --expect=vector_step_part/CartPole-v1_x4/client_conversions
                    --expect=streaming_step_metrics_on_vs_off/CartPole-v1
                    --expect=vector_step_metrics_on_vs_off/CartPole-v1_x4
                    $<TARGET_FILE:wire_latency_bench> --samples=200 --warmup=20 --block=50
                    --vector_envs=CartPole-v1 --vector_sizes=1,4 --vector_samples=100
-                   --vector_warmup=10 --vector_block=25 --metrics_vector_copies=4)
+                   --vector_warmup=10 --vector_block=25 --metrics_vector_copies=4
+                   --account_sizes=4)
   add_test(NAME bench.server_memory_smoke
            COMMAND ${smoke} --expect=server_memory/Taxi-v3 --expect=server_memory/Elevator-v0
                    --expect=server_memory/make_close_leak/CartPole-v1

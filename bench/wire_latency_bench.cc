@@ -1,18 +1,19 @@
 // What a call to gymrpc-server costs over the wire, as ratios against a raw TCP round trip on
 // loopback measured in the same run (the machine is shared; absolute times drift, ratios much
-// less), what a bare gRPC echo costs, gRPC's floor, what a step costs over the server's
-// Unix-domain socket (--listen=unix:PATH, against the raw TCP and Unix round trips), and what
-// the server's Prometheus metrics cost a step (metrics_figures.h). Starts the real
-// gymrpc-server and the
-// echo server (bench/grpc_echo_server_main.cc) on 127.0.0.1, port 0, each a process of its own,
-// and prints one JSON object per figure on stdout (schema in bench/figure.h). Run:
-// build/bench/wire_latency_bench, or scripts/bench for the whole suite (bench/README.md).
+// less), what a bare gRPC echo costs, gRPC's floor, what a step costs over the server's Unix-domain
+// socket (--listen=unix:PATH, against the raw TCP and Unix round trips), where a vector step's time
+// goes (vector_step_account.h), and what the server's Prometheus metrics cost a step
+// (metrics_figures.h). Starts the real gymrpc-server and the echo server
+// (bench/grpc_echo_server_main.cc) on 127.0.0.1, port 0, each a process of its own, and prints one
+// JSON object per figure on stdout (schema in bench/figure.h). Run: build/bench/wire_latency_bench,
+// or scripts/bench for the whole suite (bench/README.md).
 #include <stdlib.h>
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/numbers.h"
@@ -23,6 +24,7 @@
 #include "bench/metrics_figures.h"
 #include "bench/print_figures.h"
 #include "bench/tcp_ping_pong.h"
+#include "bench/vector_step_account.h"
 #include "bench/wire_figures.h"
 #include "gflags/gflags.h"
 
@@ -36,6 +38,9 @@ DEFINE_string(vector_sizes, "1,16,64,256", "the copies per vector_step figure");
 DEFINE_int32(vector_samples, 2000, "timed vector steps of each vector_step figure");
 DEFINE_int32(vector_warmup, 100, "untimed vector steps (and baselines) before timing");
 DEFINE_int32(vector_block, 100, "vector steps in a row before switching to the baseline");
+DEFINE_string(account_sizes, "16,256",
+              "the copies of the vector_step_part figures (of --vector_envs): where a vector "
+              "step's time goes; empty: none");
 DEFINE_int32(metrics_vector_copies, 16,
              "the copies of the vector_step_metrics_on_vs_off figure (of --env); 0: no figure");
 
@@ -148,6 +153,20 @@ int main(int argc, char** argv) {
       figures.push_back([&bench, &vector_options, env_id, num_envs] {
         return gymrpc::bench::VectorStepFigure(bench, env_id, num_envs, vector_options);
       });
+    }
+  }
+  for (const std::string& env_id : vector_envs) {
+    for (const absl::string_view size :
+         absl::StrSplit(FLAGS_account_sizes, ',', absl::SkipEmpty())) {
+      int num_envs = 0;
+      if (!absl::SimpleAtoi(size, &num_envs) || num_envs < 1) {
+        std::cerr << "--account_sizes: not a positive count: " << size << "\n";
+        return 1;
+      }
+      for (gymrpc::bench::FigureFunction& part :
+           gymrpc::bench::VectorStepAccountFigures(bench, env_id, num_envs, vector_options)) {
+        figures.push_back(std::move(part));
+      }
     }
   }
   const int failed = gymrpc::bench::PrintFigures("wire_latency_bench", figures);

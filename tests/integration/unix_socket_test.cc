@@ -81,7 +81,8 @@ TEST_F(UnixSocketTest, GymrpcTrainTrainsOverTheSocket) {
                                "--agent=q_learning", "--episodes=50", "--seed=0"},
                               out, err, std::chrono::seconds(120)),
             0);
-  EXPECT_THAT(ReadAll(out), HasSubstr("gymrpc-train: 50 episodes"));
+  EXPECT_THAT(ReadAll(err), HasSubstr("gymrpc-train: 50 episodes"));
+  EXPECT_THAT(ReadAll(out), HasSubstr("eval mean_return="));
 }
 
 TEST_F(UnixSocketTest, ASocketLeftByAKilledServerIsReplaced) {
