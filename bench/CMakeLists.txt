@@ -133,6 +133,7 @@ if(GYMRPC_SYSTEM_PYTHON)
   add_test(NAME bench.training_speed_smoke
            COMMAND ${smoke} --comparisons --expect=training_speed/dqn_CartPole-v1
                    --expect=training_speed/ddpg_Pendulum-v1
+                   --expect=training_speed/td3_Pendulum-v1
                    $<TARGET_FILE:training_speed_bench> --seeds=1 --dqn_num_envs=2
                    --dqn_max_steps=1500 --dqn_eval_every=500 --dqn_eval_episodes=1
                    --ddpg_steps=300)
@@ -141,6 +142,7 @@ if(GYMRPC_SYSTEM_PYTHON)
   add_test(NAME bench.training_speed_anchors_smoke
            COMMAND ${smoke} --comparisons --measured --expect=training_speed/dqn_CartPole-v1
                    --expect=training_speed/ddpg_Pendulum-v1
+                   --expect=training_speed/td3_Pendulum-v1
                    $<TARGET_FILE:training_speed_bench> --seeds=1 --dqn_num_envs=2
                    --dqn_max_steps=1500 --dqn_eval_every=500 --dqn_eval_episodes=1
                    --ddpg_steps=300 --anchors=${CMAKE_CURRENT_SOURCE_DIR}/testdata/fake_anchors

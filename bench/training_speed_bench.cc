@@ -1,6 +1,6 @@
 // How fast gymrpc's agents reach a result over the wire, beside the libraries a user would pick
 // instead, measured in the same run: DQN on CartPole-v1 to a greedy evaluation of 475 beside
-// Stable-Baselines3's DQN, and DDPG's 20,000 Pendulum-v1 steps beside RLtools' TD3
+// Stable-Baselines3's DQN, and DDPG's and TD3's 20,000 Pendulum-v1 steps beside RLtools' TD3
 // (anchor_runs.h). The anchors' runs are interleaved with gymrpc's, seed by seed, the order
 // alternating, so that a busy spell of the shared machine falls on both; without --anchors the
 // lines say "anchor not measured" and carry no ratio. Starts the real gymrpc-server on
@@ -36,7 +36,7 @@ DEFINE_int64(dqn_max_steps, 50000, "DQN's step budget; a run that does not reach
 DEFINE_int64(dqn_eval_every, 2000, "DQN evaluates its greedy policy every this many steps");
 DEFINE_int32(dqn_eval_episodes, 5, "episodes per DQN evaluation");
 DEFINE_double(dqn_target_return, 475, "the evaluation mean return DQN trains to");
-DEFINE_int64(ddpg_steps, 20000, "DDPG's step budget on Pendulum-v1");
+DEFINE_int64(ddpg_steps, 20000, "DDPG's and TD3's step budget on Pendulum-v1");
 DEFINE_int32(dqn_num_envs, 16,
              "DQN collects from a vector environment of this many copies (TrainVector); 0: one "
              "environment (Train)");
@@ -275,10 +275,13 @@ absl::StatusOr<Comparison> DqnCartPole(const std::string& target) {
   return comparison;
 }
 
-absl::StatusOr<Comparison> DdpgPendulum(const std::string& target) {
+// `agent` (tuned) for --ddpg_steps Pendulum-v1 steps on one environment against RLtools' TD3.
+absl::StatusOr<Comparison> PendulumAgainstRltools(const std::string& target,
+                                                  const std::string& agent,
+                                                  const std::string& agent_name) {
   Comparison comparison{
-      .name = absl::StrCat("training_speed/ddpg_Pendulum-v1", Build()),
-      .task = absl::StrCat("DDPG (tuned, one environment over the wire", Wire(),
+      .name = absl::StrCat("training_speed/", agent, "_Pendulum-v1", Build()),
+      .task = absl::StrCat(agent_name, " (tuned, one environment over the wire", Wire(),
                            ") on Pendulum-v1 for ", FLAGS_ddpg_steps,
                            " steps, then 10 greedy episodes on fresh seeds; reached: >= -200; the "
                            "anchor's 20,000 steps (64-64 networks) in-process, the same result"),
@@ -290,7 +293,7 @@ absl::StatusOr<Comparison> DdpgPendulum(const std::string& target) {
   RETURN_IF_ERROR(Interleave(
       FLAGS_seeds, anchor_seeds,
       [&](int seed) -> absl::Status {
-        ASSIGN_OR_RETURN(Run run, TrainOnce(target, "ddpg", "Pendulum-v1", seed,
+        ASSIGN_OR_RETURN(Run run, TrainOnce(target, agent, "Pendulum-v1", seed,
                                             {.max_steps = FLAGS_ddpg_steps}));
         const double mean_return = run.result.final_evaluation.mean_return;
         comparison.reached += mean_return >= -200;
@@ -311,6 +314,15 @@ absl::StatusOr<Comparison> DdpgPendulum(const std::string& target) {
   return comparison;
 }
 
+absl::StatusOr<Comparison> DdpgPendulum(const std::string& target) {
+  return PendulumAgainstRltools(target, "ddpg", "DDPG");
+}
+
+// The anchor's own algorithm: TD3 against TD3.
+absl::StatusOr<Comparison> Td3Pendulum(const std::string& target) {
+  return PendulumAgainstRltools(target, "td3", "TD3");
+}
+
 }  // namespace
 }  // namespace gymrpc::bench
 
@@ -324,7 +336,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   int failed = 0;
-  for (auto* comparison : {&gymrpc::bench::DqnCartPole, &gymrpc::bench::DdpgPendulum}) {
+  for (auto* comparison :
+       {&gymrpc::bench::DqnCartPole, &gymrpc::bench::DdpgPendulum, &gymrpc::bench::Td3Pendulum}) {
     absl::StatusOr<gymrpc::bench::Comparison> done = comparison((*server)->target());
     if (done.ok()) {
       std::cout << done->Json() << std::endl;

@@ -53,6 +53,31 @@ absl::StatusOr<Figure> StepAgainstRoundTrip(const WireBench& bench, const std::s
 
 constexpr char kTcp[] = "TCP on loopback";
 
+// Where a step probe steps: the server's target and how RemoteEnv is made there.
+struct StepRoute {
+  std::string target;
+  client::MakeOptions options;
+};
+
+// Step over `subject` against Step over `baseline` (the figure "<name>/<env_id>"), each on an
+// environment of its own, the same actions: what one way saves over the other. No target.
+absl::StatusOr<Figure> StepAgainstStep(const WireBench& bench, const std::string& name,
+                                       const std::string& env_id, const StepRoute& subject,
+                                       const StepRoute& baseline,
+                                       const std::string& baseline_label) {
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> subject_step,
+                   RemoteStepProbe::Make(subject.target, env_id, subject.options));
+  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> baseline_step,
+                   RemoteStepProbe::Make(baseline.target, env_id, baseline.options));
+  ASSIGN_OR_RETURN(
+      InterleavedSamples samples,
+      MeasureInterleaved(subject_step->probe(), baseline_step->probe(), bench.options));
+  RETURN_IF_ERROR(subject_step->Close());
+  RETURN_IF_ERROR(baseline_step->Close());
+  return LatencyFigure(absl::StrCat(name, "/", env_id), std::move(samples), baseline_label,
+                       std::nullopt);
+}
+
 // The budget of a vector step: 2x the round trip plus 1.4x the in-process steps spread
 // over the cores.
 constexpr double kRoundTripFactor = 2.0;
@@ -103,31 +128,18 @@ absl::StatusOr<Figure> UnixStreamingStepVsUnixRoundTripFigure(const WireBench& b
 
 absl::StatusOr<Figure> UnixVsTcpStreamingStepFigure(const WireBench& bench,
                                                     const std::string& env_id) {
-  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> unix_step,
-                   RemoteStepProbe::Make(bench.unix_server_target, env_id, {.streaming = true}));
-  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> tcp_step,
-                   RemoteStepProbe::Make(bench.server_target, env_id, {.streaming = true}));
-  ASSIGN_OR_RETURN(InterleavedSamples samples,
-                   MeasureInterleaved(unix_step->probe(), tcp_step->probe(), bench.options));
-  RETURN_IF_ERROR(unix_step->Close());
-  RETURN_IF_ERROR(tcp_step->Close());
-  return LatencyFigure(absl::StrCat("unix_vs_tcp_streaming_step/", env_id), std::move(samples),
-                       "streaming Step over TCP on loopback, same server, environment and actions",
-                       std::nullopt);
+  return StepAgainstStep(
+      bench, "unix_vs_tcp_streaming_step", env_id, {bench.unix_server_target, {.streaming = true}},
+      {bench.server_target, {.streaming = true}},
+      "streaming Step over TCP on loopback, same server, environment and actions");
 }
 
 absl::StatusOr<Figure> StreamingVsUnaryStepFigure(const WireBench& bench,
                                                   const std::string& env_id) {
-  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> streaming,
-                   RemoteStepProbe::Make(bench.server_target, env_id, {.streaming = true}));
-  ASSIGN_OR_RETURN(std::unique_ptr<RemoteStepProbe> unary,
-                   RemoteStepProbe::Make(bench.server_target, env_id, {.streaming = false}));
-  ASSIGN_OR_RETURN(InterleavedSamples samples,
-                   MeasureInterleaved(streaming->probe(), unary->probe(), bench.options));
-  RETURN_IF_ERROR(streaming->Close());
-  RETURN_IF_ERROR(unary->Close());
-  return LatencyFigure(absl::StrCat("streaming_vs_unary_step/", env_id), std::move(samples),
-                       "unary Step through RemoteEnv, same environment and actions", std::nullopt);
+  return StepAgainstStep(bench, "streaming_vs_unary_step", env_id,
+                         {bench.server_target, {.streaming = true}},
+                         {bench.server_target, {.streaming = false}},
+                         "unary Step through RemoteEnv, same environment and actions");
 }
 
 absl::StatusOr<Figure> VectorStepFigure(const WireBench& bench, const std::string& env_id,

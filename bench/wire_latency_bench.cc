@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +44,24 @@ DEFINE_string(account_sizes, "16,256",
               "step's time goes; empty: none");
 DEFINE_int32(metrics_vector_copies, 16,
              "the copies of the vector_step_metrics_on_vs_off figure (of --env); 0: no figure");
+
+namespace {
+
+// The counts of a comma-separated `flag`, each at least 1; nullopt, said on stderr, otherwise.
+std::optional<std::vector<int>> PositiveCounts(const char* flag, const std::string& text) {
+  std::vector<int> counts;
+  for (const absl::string_view entry : absl::StrSplit(text, ',', absl::SkipEmpty())) {
+    int count = 0;
+    if (!absl::SimpleAtoi(entry, &count) || count < 1) {
+      std::cerr << flag << ": not a positive count: " << entry << "\n";
+      return std::nullopt;
+    }
+    counts.push_back(count);
+  }
+  return counts;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   gflags::SetUsageMessage(
@@ -142,27 +161,20 @@ int main(int argc, char** argv) {
   }
   const std::vector<std::string> vector_envs =
       absl::StrSplit(FLAGS_vector_envs, ',', absl::SkipEmpty());
+  const std::optional<std::vector<int>> vector_sizes =
+      PositiveCounts("--vector_sizes", FLAGS_vector_sizes);
+  const std::optional<std::vector<int>> account_sizes =
+      PositiveCounts("--account_sizes", FLAGS_account_sizes);
+  if (!vector_sizes || !account_sizes) return 1;
   for (const std::string& env_id : vector_envs) {
-    for (const absl::string_view size :
-         absl::StrSplit(FLAGS_vector_sizes, ',', absl::SkipEmpty())) {
-      int num_envs = 0;
-      if (!absl::SimpleAtoi(size, &num_envs) || num_envs < 1) {
-        std::cerr << "--vector_sizes: not a positive count: " << size << "\n";
-        return 1;
-      }
+    for (const int num_envs : *vector_sizes) {
       figures.push_back([&bench, &vector_options, env_id, num_envs] {
         return gymrpc::bench::VectorStepFigure(bench, env_id, num_envs, vector_options);
       });
     }
   }
   for (const std::string& env_id : vector_envs) {
-    for (const absl::string_view size :
-         absl::StrSplit(FLAGS_account_sizes, ',', absl::SkipEmpty())) {
-      int num_envs = 0;
-      if (!absl::SimpleAtoi(size, &num_envs) || num_envs < 1) {
-        std::cerr << "--account_sizes: not a positive count: " << size << "\n";
-        return 1;
-      }
+    for (const int num_envs : *account_sizes) {
       for (gymrpc::bench::FigureFunction& part :
            gymrpc::bench::VectorStepAccountFigures(bench, env_id, num_envs, vector_options)) {
         figures.push_back(std::move(part));
