@@ -53,8 +53,9 @@ gymrpc_add_test(NAME server_fairness_test SOURCES server_fairness_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
 gymrpc_add_test(NAME unix_socket_test SOURCES unix_socket_test.cc
                 LIBS gymrpc_client gymrpc_server_process)
-target_compile_definitions(unix_socket_test PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>"
-                                                   GYMRPC_SERVER_PATH="$<TARGET_FILE:gymrpc-server>")
+target_compile_definitions(unix_socket_test
+                           PRIVATE GYMRPC_TRAIN_PATH="$<TARGET_FILE:gymrpc-train>"
+                                   GYMRPC_SERVER_PATH="$<TARGET_FILE:gymrpc-server>")
 add_dependencies(unix_socket_test gymrpc-train)
 
 target_link_libraries(server_lifecycle_test PRIVATE grpc_service_protos)
