@@ -27,7 +27,7 @@ HealthService::HealthService(size_t max_request_bytes) : max_request_bytes_(max_
       new grpc::internal::SplitServerStreamingHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
           [this](grpc::ServerContext* context,
                  grpc::ServerSplitStreamer<grpc::ByteBuffer, grpc::ByteBuffer>* stream) {
-            return Watch(context, stream);
+            return WatchBytes(context, stream);
           }));
 }
 
@@ -60,7 +60,7 @@ void HealthService::EndWatches() {
   changed_.notify_all();
 }
 
-grpc::Status HealthService::Watch(
+grpc::Status HealthService::WatchBytes(
     grpc::ServerContext* context,
     grpc::ServerSplitStreamer<grpc::ByteBuffer, grpc::ByteBuffer>* stream) {
   grpc::ByteBuffer request_bytes;

@@ -39,10 +39,11 @@ class HealthService final
   void EndWatches();
 
  private:
-  // Watch: one request, then the status at once and at every change, until the client goes
-  // or the watches end.
-  grpc::Status Watch(grpc::ServerContext* context,
-                     grpc::ServerSplitStreamer<grpc::ByteBuffer, grpc::ByteBuffer>* stream);
+  // Watch, its request as bytes: one request, then the status at once and at every change,
+  // until the client goes or the watches end. (Not an overload of the generated Watch, which
+  // the bytes handler replaces.)
+  grpc::Status WatchBytes(grpc::ServerContext* context,
+                          grpc::ServerSplitStreamer<grpc::ByteBuffer, grpc::ByteBuffer>* stream);
 
   Response::ServingStatus StatusOf(const std::string& service) const;
 
