@@ -89,7 +89,7 @@ gtest_discover_tests(prometheus_test DISCOVERY_TIMEOUT 60
                                 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 # The agents' learning targets, over the wire (ctest -L learning): seed 0 of each in the default
-# suite, and the runs over seeds 0-4 (the tests named "...FiveSeeds", about 11 minutes of test
+# suite, and the runs over seeds 0-4 (the tests named "...FiveSeeds", 8 to 12 minutes of test
 # time) under their own label, learning_five_seeds, which scripts/test runs only when asked.
 add_executable(learning_test learning_test.cc)
 target_link_libraries(learning_test PRIVATE gymrpc_train gymrpc_server_process GTest::gmock
