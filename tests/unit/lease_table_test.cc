@@ -6,28 +6,15 @@
 #include <memory>
 #include <string>
 
+#include "tests/unit/inert_env.h"
+
 namespace gymrpc::server {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 
-// A do-nothing environment: neither the store nor the table looks inside.
-class InertEnv : public envs::Env {
- public:
-  const Space& observation_space() const override { return space_; }
-  const Space& action_space() const override { return space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
-    return ResetResult{Tensor::Scalar(int64_t{0}), {}};
-  }
-  absl::StatusOr<StepResult> Step(const Tensor&) override {
-    return StepResult{Tensor::Scalar(int64_t{0}), 0.0, false, false, {}};
-  }
-  absl::StatusOr<RenderFrame> Render() override { return RenderFrame(std::string()); }
-
- private:
-  Space space_ = Space::Discrete(1);
-};
+using gymrpc::testing::InertEnv;
 
 std::string AddEnv(SessionStore& store, const std::string& owner = "") {
   absl::StatusOr<std::string> handle = store.Add("Inert-v0", std::make_unique<InertEnv>(), owner);

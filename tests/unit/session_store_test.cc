@@ -6,28 +6,15 @@
 #include <set>
 #include <thread>
 
+#include "tests/unit/inert_env.h"
+
 namespace gymrpc::server {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 
-// A do-nothing environment: the store never looks inside.
-class InertEnv : public envs::Env {
- public:
-  const Space& observation_space() const override { return space_; }
-  const Space& action_space() const override { return space_; }
-  absl::StatusOr<ResetResult> Reset(std::optional<uint64_t>, const Struct&) override {
-    return ResetResult{Tensor::Scalar(int64_t{0}), {}};
-  }
-  absl::StatusOr<StepResult> Step(const Tensor&) override {
-    return StepResult{Tensor::Scalar(int64_t{0}), 0.0, false, false, {}};
-  }
-  absl::StatusOr<RenderFrame> Render() override { return RenderFrame(std::string()); }
-
- private:
-  Space space_ = Space::Discrete(1);
-};
+using gymrpc::testing::InertEnv;
 
 TEST(SessionStoreTest, HandlesAreUniqueAndOpaque) {
   SessionStore store({.max_sessions = 100});
